@@ -1,0 +1,10 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+file(GLOB SM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/native/*.cpp)
+add_executable(spheremorph_tests ${SM_TEST_SOURCES})
+target_link_libraries(spheremorph_tests PRIVATE spheremorph_core GTest::gtest_main)
+target_compile_definitions(spheremorph_tests PRIVATE
+  SM_CHARACTERS_DIR="${CMAKE_SOURCE_DIR}/../shared/characters"
+  SM_CLI="$<TARGET_FILE:spheremorph>")
+gtest_discover_tests(spheremorph_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -1,0 +1,37 @@
+// Shared helpers of the native tests: where the shared character corpus is, and a minimal
+// skinned glTF made in memory so that loader tests run without any file.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace smtest {
+
+/// ../shared/characters (or $SPHEREMORPH_CHARACTERS); empty if the folder is absent.
+std::string charactersDir();
+/// Full path of a corpus file, or "" (and the caller skips) when the corpus is absent.
+std::string corpusFile(const std::string& name);
+
+struct TinyGltfOptions {
+  bool skin = true;
+  bool nanPosition = false;
+  int positionCountOverride = -1;  // an accessor count past the end of its bufferView
+  bool unnamedSplitAnimations = false;  // two unnamed animations on disjoint nodes
+};
+
+/// A skinned tetrahedron on a two-joint skeleton with one clip, as .gltf JSON text with a
+/// data-URI buffer.
+std::string tinyGltf(const TinyGltfOptions& options = {});
+
+std::vector<uint8_t> bytesOf(const std::string& s);
+
+}  // namespace smtest
+
+#define SM_REQUIRE_CORPUS(path)                                                               \
+  do {                                                                                        \
+    if ((path).empty())                                                                       \
+      GTEST_SKIP() << "../shared/characters is absent: the corpus tests need the shared "     \
+                      "character folder beside the repository (or $SPHEREMORPH_CHARACTERS)";  \
+  } while (0)

@@ -1,0 +1,304 @@
+#include "io/gltf_save.h"
+
+#include <algorithm>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <tuple>
+
+#include "common/error.h"
+#include "io/tinygltf_config.h"
+
+namespace sm {
+namespace {
+
+// Appends typed data to the one binary buffer and makes bufferViews and accessors for it.
+class BufferWriter {
+ public:
+  explicit BufferWriter(tinygltf::Model& model) : model_(model) {
+    model_.buffers.emplace_back();
+  }
+
+  int view(const void* data, std::size_t bytes, int target) {
+    auto& buf = model_.buffers[0].data;
+    while (buf.size() % 4) buf.push_back(0);
+    tinygltf::BufferView v;
+    v.buffer = 0;
+    v.byteOffset = buf.size();
+    v.byteLength = bytes;
+    if (target) v.target = target;
+    const auto* p = static_cast<const unsigned char*>(data);
+    buf.insert(buf.end(), p, p + bytes);
+    model_.bufferViews.push_back(v);
+    return static_cast<int>(model_.bufferViews.size()) - 1;
+  }
+
+  template <typename T>
+  int accessor(const std::vector<T>& values, int componentType, int type, int components,
+               int target, bool minMax, bool normalized = false) {
+    tinygltf::Accessor a;
+    a.bufferView = view(values.data(), values.size() * sizeof(T), target);
+    a.componentType = componentType;
+    a.type = type;
+    a.count = values.size() / components;
+    a.normalized = normalized;
+    if (minMax && a.count > 0) {
+      a.minValues.assign(components, 0);
+      a.maxValues.assign(components, 0);
+      for (int c = 0; c < components; ++c) {
+        double lo = values[c], hi = values[c];
+        for (std::size_t i = 0; i < a.count; ++i) {
+          lo = std::min(lo, double(values[i * components + c]));
+          hi = std::max(hi, double(values[i * components + c]));
+        }
+        a.minValues[c] = lo;
+        a.maxValues[c] = hi;
+      }
+    }
+    model_.accessors.push_back(a);
+    return static_cast<int>(model_.accessors.size()) - 1;
+  }
+
+ private:
+  tinygltf::Model& model_;
+};
+
+constexpr int kArrayBuffer = TINYGLTF_TARGET_ARRAY_BUFFER;
+constexpr int kElementArrayBuffer = TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER;
+
+Vec3f unitOr(const Vec3f& n, const Vec3f& fallback) {
+  const float len = n.norm();
+  return len > 1e-12f ? Vec3f(n / len) : fallback;
+}
+
+// Writes `mesh` as a glTF mesh with one primitive per material; with `skin`, JOINTS/WEIGHTS.
+int writeMesh(tinygltf::Model& model, BufferWriter& writer, const Mesh& mesh, const std::string& name,
+              const SkinWeights* skin) {
+  tinygltf::Mesh out;
+  out.name = name;
+  std::vector<int> materials = mesh.triangleMaterial;
+  std::sort(materials.begin(), materials.end());
+  materials.erase(std::unique(materials.begin(), materials.end()), materials.end());
+  int maxInfluences = 0;
+  if (skin)
+    for (int v = 0; v < mesh.vertexCount(); ++v) maxInfluences = std::max(maxInfluences, skin->influenceCount(v));
+  const int sets = std::max(1, (maxInfluences + 3) / 4);
+
+  for (int material : materials) {
+    // Split welded vertices again where corner attributes differ.
+    std::map<std::tuple<int, float, float, float, float, float>, uint32_t> corner;
+    std::vector<float> pos, nor, uv;
+    std::vector<uint32_t> indices;
+    std::vector<int> sourceVertex;
+    for (int t = 0; t < mesh.triangleCount(); ++t) {
+      if (mesh.triangleMaterial[t] != material) continue;
+      const Vec3 e1 = mesh.positions[mesh.triangles[t][1]] - mesh.positions[mesh.triangles[t][0]];
+      const Vec3 e2 = mesh.positions[mesh.triangles[t][2]] - mesh.positions[mesh.triangles[t][0]];
+      const Vec3f face = unitOr(e1.cross(e2).cast<float>(), Vec3f(0, 1, 0));
+      for (int k = 0; k < 3; ++k) {
+        const int v = mesh.triangles[t][k];
+        const Vec3f n = mesh.hasNormals() ? unitOr(mesh.cornerNormals[3 * t + k], face) : Vec3f::Zero();
+        const Vec2f u = mesh.hasUVs() ? mesh.cornerUVs[3 * t + k] : Vec2f::Zero();
+        auto key = std::make_tuple(v, n.x(), n.y(), n.z(), u.x(), u.y());
+        auto [it, added] = corner.emplace(key, static_cast<uint32_t>(sourceVertex.size()));
+        if (added) {
+          sourceVertex.push_back(v);
+          const Vec3& p = mesh.positions[v];
+          pos.insert(pos.end(), {float(p.x()), float(p.y()), float(p.z())});
+          if (mesh.hasNormals()) nor.insert(nor.end(), {n.x(), n.y(), n.z()});
+          if (mesh.hasUVs()) uv.insert(uv.end(), {u.x(), u.y()});
+        }
+        indices.push_back(it->second);
+      }
+    }
+    tinygltf::Primitive prim;
+    prim.mode = TINYGLTF_MODE_TRIANGLES;
+    prim.material = material;
+    prim.attributes["POSITION"] = writer.accessor(pos, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, 3, kArrayBuffer, true);
+    if (mesh.hasNormals())
+      prim.attributes["NORMAL"] = writer.accessor(nor, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, 3, kArrayBuffer, false);
+    if (mesh.hasUVs())
+      prim.attributes["TEXCOORD_0"] = writer.accessor(uv, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, 2, kArrayBuffer, false);
+    if (skin) {
+      const std::size_t n = sourceVertex.size();
+      for (int s = 0; s < sets; ++s) {
+        std::vector<uint16_t> joints(4 * n, 0);
+        std::vector<float> weights(4 * n, 0.0f);
+        for (std::size_t i = 0; i < n; ++i) {
+          const int v = sourceVertex[i];
+          for (int k = 0; k < 4; ++k) {
+            const int slot = skin->offsets[v] + 4 * s + k;
+            if (slot >= skin->offsets[v + 1]) break;
+            joints[4 * i + k] = static_cast<uint16_t>(skin->joints[slot]);
+            weights[4 * i + k] = skin->weights[slot];
+          }
+        }
+        if (s == 0) {
+          // Normalize in float so that the stored sum is 1 to float precision.
+          for (std::size_t i = 0; i < n; ++i) {
+            const int v = sourceVertex[i];
+            float total = 0;
+            for (int k = skin->offsets[v]; k < skin->offsets[v + 1]; ++k) total += skin->weights[k];
+            if (total > 0 && sets == 1) {
+              float sum = 0;
+              for (int k = 0; k < 4; ++k) sum += weights[4 * i + k] /= total;
+              weights[4 * i] += 1.0f - sum;
+            }
+          }
+        }
+        const std::string suffix = std::to_string(s);
+        prim.attributes["JOINTS_" + suffix] = writer.accessor(joints, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_VEC4, 4, kArrayBuffer, false);
+        prim.attributes["WEIGHTS_" + suffix] = writer.accessor(weights, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, 4, kArrayBuffer, false);
+      }
+    }
+    prim.indices = writer.accessor(indices, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, 1, kElementArrayBuffer, false);
+    out.primitives.push_back(std::move(prim));
+  }
+  model.meshes.push_back(std::move(out));
+  return static_cast<int>(model.meshes.size()) - 1;
+}
+
+void writeNodeTransform(const Transform& t, tinygltf::Node& n) {
+  if (!t.translation.isZero(0)) n.translation = {t.translation.x(), t.translation.y(), t.translation.z()};
+  const Quat q = t.rotation.normalized();
+  if (!q.coeffs().isApprox(Quat::Identity().coeffs(), 0)) n.rotation = {q.x(), q.y(), q.z(), q.w()};
+  if (!t.scale.isOnes(0)) n.scale = {t.scale.x(), t.scale.y(), t.scale.z()};
+}
+
+void writeMaterials(tinygltf::Model& model, BufferWriter& writer, const Character& c) {
+  for (const Image& img : c.images) {
+    tinygltf::Image out;
+    out.name = img.name;
+    out.mimeType = img.mimeType;
+    out.bufferView = writer.view(img.bytes.data(), img.bytes.size(), 0);
+    model.images.push_back(std::move(out));
+  }
+  for (const Texture& t : c.textures) {
+    tinygltf::Sampler s;
+    s.magFilter = t.magFilter;
+    s.minFilter = t.minFilter;
+    s.wrapS = t.wrapS;
+    s.wrapT = t.wrapT;
+    model.samplers.push_back(s);
+    tinygltf::Texture out;
+    out.source = t.image;
+    out.sampler = static_cast<int>(model.samplers.size()) - 1;
+    model.textures.push_back(out);
+  }
+  bool unlit = false;
+  for (const Material& m : c.materials) {
+    tinygltf::Material out;
+    out.name = m.name;
+    out.pbrMetallicRoughness.baseColorFactor = {m.baseColorFactor[0], m.baseColorFactor[1],
+                                                m.baseColorFactor[2], m.baseColorFactor[3]};
+    out.pbrMetallicRoughness.baseColorTexture.index = m.baseColorTexture;
+    out.pbrMetallicRoughness.metallicFactor = m.metallicFactor;
+    out.pbrMetallicRoughness.roughnessFactor = m.roughnessFactor;
+    out.emissiveFactor = {m.emissiveFactor[0], m.emissiveFactor[1], m.emissiveFactor[2]};
+    out.alphaMode = m.alphaMode;
+    out.alphaCutoff = m.alphaCutoff;
+    out.doubleSided = m.doubleSided;
+    if (m.unlit) {
+      out.extensions["KHR_materials_unlit"] = tinygltf::Value(tinygltf::Value::Object());
+      unlit = true;
+    }
+    model.materials.push_back(std::move(out));
+  }
+  if (unlit) model.extensionsUsed.push_back("KHR_materials_unlit");
+}
+
+void writeAnimations(tinygltf::Model& model, BufferWriter& writer, const Character& c) {
+  for (const Clip& clip : c.clips) {
+    tinygltf::Animation anim;
+    anim.name = clip.name;
+    for (const Channel& ch : clip.channels) {
+      tinygltf::AnimationSampler s;
+      s.input = writer.accessor(ch.times, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_SCALAR, 1, 0, true);
+      const int comps = ch.components();
+      s.output = writer.accessor(ch.values, TINYGLTF_COMPONENT_TYPE_FLOAT,
+                                 comps == 4 ? TINYGLTF_TYPE_VEC4 : TINYGLTF_TYPE_VEC3, comps, 0, false);
+      s.interpolation = ch.interpolation == Interpolation::Step          ? "STEP"
+                        : ch.interpolation == Interpolation::CubicSpline ? "CUBICSPLINE"
+                                                                         : "LINEAR";
+      anim.samplers.push_back(s);
+      tinygltf::AnimationChannel out;
+      out.sampler = static_cast<int>(anim.samplers.size()) - 1;
+      out.target_node = ch.node;
+      out.target_path = ch.path == ChannelPath::Translation ? "translation"
+                        : ch.path == ChannelPath::Rotation  ? "rotation"
+                                                            : "scale";
+      anim.channels.push_back(out);
+    }
+    model.animations.push_back(std::move(anim));
+  }
+}
+
+}  // namespace
+
+std::vector<uint8_t> saveGlb(const Character& c, const SaveOptions& options) {
+  tinygltf::Model model;
+  model.asset.version = "2.0";
+  model.asset.generator = options.generator;
+  BufferWriter writer(model);
+
+  // Kept nodes, same indices as Skeleton::nodes.
+  const Skeleton& sk = c.skeleton;
+  for (const Node& n : sk.nodes) {
+    tinygltf::Node out;
+    out.name = n.name;
+    writeNodeTransform(n.rest, out);
+    model.nodes.push_back(std::move(out));
+  }
+  tinygltf::Scene scene;
+  for (int i = 0; i < static_cast<int>(sk.nodes.size()); ++i) {
+    if (sk.nodes[i].parent >= 0) model.nodes[sk.nodes[i].parent].children.push_back(i);
+    else scene.nodes.push_back(i);
+  }
+
+  writeMaterials(model, writer, c);
+
+  // The skinned mesh, at the scene root without a transform (bind space = world space).
+  tinygltf::Skin skin;
+  std::vector<float> ibm;
+  for (const Joint& j : sk.joints) {
+    skin.joints.push_back(j.node);
+    for (int col = 0; col < 4; ++col)
+      for (int row = 0; row < 4; ++row) ibm.push_back(static_cast<float>(j.inverseBind(row, col)));
+  }
+  skin.inverseBindMatrices = writer.accessor(ibm, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_MAT4, 16, 0, false);
+  model.skins.push_back(skin);
+  tinygltf::Node meshNode;
+  meshNode.name = c.name.empty() ? "Character" : c.name;
+  meshNode.mesh = writeMesh(model, writer, c.mesh, meshNode.name, &c.skin);
+  meshNode.skin = 0;
+  model.nodes.push_back(std::move(meshNode));
+  scene.nodes.push_back(static_cast<int>(model.nodes.size()) - 1);
+
+  if (options.accessories)
+    for (const Accessory& a : c.accessories)
+      if (a.mesh.triangleCount() > 0 && a.node >= 0)
+        model.nodes[a.node].mesh = writeMesh(model, writer, a.mesh, a.name, nullptr);
+
+  writeAnimations(model, writer, c);
+  model.scenes.push_back(scene);
+  model.defaultScene = 0;
+  model.buffers[0].name = "";
+
+  tinygltf::TinyGLTF gltf;
+  std::ostringstream os;
+  if (!gltf.WriteGltfSceneToStream(&model, os, false, true))
+    throw InputError("cannot write GLB for " + c.name);
+  const std::string s = os.str();
+  return std::vector<uint8_t>(s.begin(), s.end());
+}
+
+void saveGlbFile(const Character& c, const std::string& path, const SaveOptions& options) {
+  const std::vector<uint8_t> bytes = saveGlb(c, options);
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw InputError("cannot write " + path);
+  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  if (!out) throw InputError("cannot write " + path);
+}
+
+}  // namespace sm

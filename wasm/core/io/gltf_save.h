@@ -1,0 +1,29 @@
+// Character -> binary glTF (.glb).
+//
+// Writes the kept node hierarchy (rest transforms), one skinned mesh node at the scene root with
+// one primitive per material (corners re-split where normal or UV differ), the skin (joints in
+// Character order, inverse bind matrices), the clips as animations, materials, textures and the
+// original encoded images, and every accessory as a mesh on its node. The result passes the
+// Khronos glTF validator.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "character/character.h"
+
+namespace sm {
+
+struct SaveOptions {
+  std::string generator = "SphereMorph";
+  bool accessories = true;  // write the rigid accessories
+};
+
+std::vector<uint8_t> saveGlb(const Character& character, const SaveOptions& options = {});
+
+/// Writes saveGlb's bytes to a file; throws InputError if the file cannot be written.
+void saveGlbFile(const Character& character, const std::string& path,
+                 const SaveOptions& options = {});
+
+}  // namespace sm
