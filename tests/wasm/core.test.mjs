@@ -1,0 +1,80 @@
+// The WASM build of the core: the same loader as the command line, behind the worker's API.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { readFileSync, existsSync } from 'node:fs';
+import { execFileSync } from 'node:child_process';
+import path from 'node:path';
+import { loadCore, repo } from './load-module.mjs';
+
+const Module = await loadCore();
+const cli = path.join(repo, 'build/native/spheremorph');
+const builtins = path.join(repo, 'public/characters');
+const corpus = process.env.SPHEREMORPH_CHARACTERS || path.resolve(repo, '../shared/characters');
+
+function load(core, slot, file) {
+  const progress = [];
+  const bytes = new Uint8Array(readFileSync(file));
+  const answer = JSON.parse(core.load(slot, bytes, path.basename(file), (stage, f) => progress.push([stage, f])));
+  return { answer, progress };
+}
+
+function nativeSummary(file) {
+  return JSON.parse(execFileSync(cli, ['inspect', file, '--json'], { encoding: 'utf8' }));
+}
+
+const FIELDS = ['vertices', 'triangles', 'joints', 'pieces', 'holes', 'non_manifold_edges', 'genus',
+  'materials', 'textures'];
+
+test('the built-in pair loads in WASM with the same summary as the native CLI', () => {
+  const core = new Module.Core();
+  for (const [slot, id] of [['A', 'biped'], ['B', 'quadruped']]) {
+    const file = path.join(builtins, `${id}.glb`);
+    assert.ok(existsSync(file), `${file} missing: run build/native/spheremorph generate public/characters`);
+    const { answer, progress } = load(core, slot, file);
+    assert.equal(answer.ok, true, answer.error);
+    const native = nativeSummary(file);
+    for (const f of FIELDS) assert.deepEqual(answer.summary[f], native[f], f);
+    assert.deepEqual(answer.summary.clips, native.clips);
+    assert.deepEqual(answer.summary.skeleton.map((j) => j.name), native.skeleton.map((j) => j.name));
+    assert.ok(progress.length >= 2, 'progress is reported');
+    assert.ok(progress.every(([s, f]) => typeof s === 'string' && f >= 0 && f <= 1));
+  }
+  const pairing = JSON.parse(core.suggestPairs());
+  assert.equal(pairing.ok, true, pairing.error);
+  assert.ok(pairing.pairing.pairs.length >= 1);
+  assert.equal(JSON.parse(core.checkPairs(JSON.stringify(pairing.pairing))).ok, true);
+  core.delete();
+});
+
+test('broken bytes give a clear error and the slot keeps its character', () => {
+  const core = new Module.Core();
+  const good = load(core, 'A', path.join(builtins, 'biped.glb')).answer;
+  assert.equal(good.ok, true);
+  const junk = JSON.parse(core.load('A', new Uint8Array([1, 2, 3, 4, 5, 6, 7, 8]), 'junk.glb', null));
+  assert.equal(junk.ok, false);
+  assert.match(junk.error, /not glTF: junk\.glb/);
+  const glb = new Uint8Array(readFileSync(path.join(builtins, 'biped.glb')));
+  const cut = JSON.parse(core.load('A', glb.slice(0, glb.length >> 1), 'cut.glb', null));
+  assert.equal(cut.ok, false);
+  assert.match(cut.error, /truncated GLB/);
+  // Slot A still holds the biped: pairing with B works once B is loaded.
+  assert.equal(load(core, 'B', path.join(builtins, 'quadruped.glb')).answer.ok, true);
+  assert.equal(JSON.parse(core.suggestPairs()).ok, true);
+  const bad = JSON.parse(core.checkPairs('{"pairs": [["NoSuchJoint", "Hips"]]}'));
+  assert.equal(bad.ok, false);
+  assert.match(bad.error, /NoSuchJoint/);
+  core.delete();
+});
+
+test('the shared corpus loads in WASM exactly as natively', { skip: !existsSync(corpus) && `${corpus} is absent` }, () => {
+  const core = new Module.Core();
+  for (const name of ['fox.glb', 'cesium_man.glb', 'horse.glb', 'stag.glb', 'kenney_mini_male.glb']) {
+    const file = path.join(corpus, name);
+    const { answer } = load(core, 'A', file);
+    assert.equal(answer.ok, true, answer.error);
+    const native = nativeSummary(file);
+    for (const f of FIELDS) assert.deepEqual(answer.summary[f], native[f], `${name} ${f}`);
+    assert.deepEqual(answer.summary.clips, native.clips, name);
+  }
+  core.delete();
+});
