@@ -8,3 +8,4 @@ target_compile_definitions(spheremorph_tests PRIVATE
   SM_CHARACTERS_DIR="${CMAKE_SOURCE_DIR}/../shared/characters"
   SM_CLI="$<TARGET_FILE:spheremorph>")
 gtest_discover_tests(spheremorph_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+add_dependencies(spheremorph_tests spheremorph)  # test_cli.cpp runs the command line

@@ -1,0 +1,139 @@
+// The spheremorph command line, run as a process: its JSON contracts and its error contract
+// ("error: <what, where>" on stderr, exit status 2, never a crash or a hang).
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "test_support.h"
+
+namespace {
+
+struct CliRun {
+  int status = -1;
+  std::string out, err;
+};
+
+CliRun run(const std::string& args) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "spheremorph-cli-test";
+  std::filesystem::create_directories(dir);
+  const std::string errFile = (dir / "stderr.txt").string();
+  const std::string cmd = "timeout 120 " + std::string(SM_CLI) + " " + args + " 2>" + errFile;
+  CliRun r;
+  FILE* p = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf;
+  while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) r.out.append(buf.data(), n);
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  std::ifstream e(errFile);
+  r.err.assign(std::istreambuf_iterator<char>(e), {});
+  return r;
+}
+
+std::string tempPath(const std::string& name) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "spheremorph-cli-test";
+  std::filesystem::create_directories(dir);
+  return (dir / name).string();
+}
+
+void writeFile(const std::string& path, const std::string& bytes) {
+  std::ofstream(path, std::ios::binary) << bytes;
+}
+
+TEST(Cli, InspectJsonHasTheContractFields) {
+  const std::string file = tempPath("tiny.gltf");
+  writeFile(file, smtest::tinyGltf());
+  CliRun r = run("inspect " + file + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  for (const char* key : {"vertices", "triangles", "joints", "pieces", "holes", "non_manifold_edges",
+                          "genus", "clips", "materials", "textures", "accessories"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["vertices"], 4);
+  EXPECT_EQ(j["triangles"], 4);
+  EXPECT_EQ(j["joints"], 2);
+  EXPECT_EQ(j["pieces"], 1);
+  EXPECT_EQ(j["genus"], 0);
+  ASSERT_EQ(j["clips"].size(), 1u);
+  EXPECT_EQ(j["clips"][0]["name"], "Wave");
+  EXPECT_DOUBLE_EQ(j["clips"][0]["duration"].get<double>(), 1.0);
+}
+
+TEST(Cli, ConvertWritesALoadableGlb) {
+  const std::string in = tempPath("tiny.gltf"), out = tempPath("tiny.glb");
+  writeFile(in, smtest::tinyGltf());
+  ASSERT_EQ(run("convert " + in + " " + out).status, 0);
+  CliRun r = run("inspect " + out + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["vertices"], 4);
+}
+
+TEST(Cli, SuggestPairsPrintsThePairingFormat) {
+  CliRun r = run("suggest-pairs builtin:biped builtin:quadruped");
+  ASSERT_EQ(r.status, 0) << r.err;
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j["pairs"].is_array());
+  ASSERT_GE(j["pairs"].size(), 5u);
+  for (const auto& p : j["pairs"]) {
+    ASSERT_EQ(p.size(), 2u);
+    EXPECT_TRUE(p[0].is_string() && p[1].is_string());
+  }
+  EXPECT_EQ(j["pairs"][0][0], "Hips");
+}
+
+TEST(Cli, UnnamedJointsArePairedByNodeIndex) {
+  const std::string path = smtest::corpusFile("cesium_man.glb");
+  SM_REQUIRE_CORPUS(path);
+  CliRun r = run("suggest-pairs builtin:biped " + path);
+  ASSERT_EQ(r.status, 0) << r.err;
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_FALSE(j["pairs"].empty());
+  for (const auto& p : j["pairs"]) EXPECT_EQ(p[1].get<std::string>().front(), '#') << p.dump();
+}
+
+TEST(Cli, GenerateIsDeterministic) {
+  const std::string a = tempPath("gen-a"), b = tempPath("gen-b");
+  ASSERT_EQ(run("generate " + a).status, 0);
+  ASSERT_EQ(run("generate " + b).status, 0);
+  for (const char* id : {"biped", "quadruped", "hexapod"}) {
+    std::ifstream fa(a + "/" + id + ".glb", std::ios::binary), fb(b + "/" + id + ".glb", std::ios::binary);
+    std::string sa(std::istreambuf_iterator<char>(fa), {}), sb(std::istreambuf_iterator<char>(fb), {});
+    EXPECT_GT(sa.size(), 1000u) << id;
+    EXPECT_TRUE(sa == sb) << id << " differs between two runs";
+  }
+}
+
+void expectError(const std::string& args, const std::string& fragment) {
+  CliRun r = run(args);
+  EXPECT_EQ(r.status, 2) << args;
+  EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << args << ": " << r.err;
+  EXPECT_NE(r.err.find(fragment), std::string::npos) << args << ": " << r.err;
+  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "one line: " << r.err;
+}
+
+TEST(Cli, FailuresPrintOneErrorLineAndExitTwo) {
+  const std::string junk = tempPath("junk.glb");
+  writeFile(junk, "this is not a model");
+  expectError("inspect " + junk + " --json", "not glTF: junk.glb");
+  expectError("inspect /nonexistent/file.glb", "cannot open /nonexistent/file.glb");
+  expectError("inspect", "inspect needs a FILE");
+  expectError("frobnicate", "unknown command 'frobnicate'");
+  expectError("", "usage");
+  expectError("suggest-pairs builtin:biped", "suggest-pairs needs A and B");
+  expectError("inspect builtin:dragon", "unknown built-in character 'dragon'");
+  smtest::TinyGltfOptions o;
+  o.skin = false;
+  const std::string still = tempPath("still.gltf");
+  writeFile(still, smtest::tinyGltf(o));
+  expectError("inspect " + still, "no skin");
+  const std::string in = tempPath("tiny.gltf");
+  writeFile(in, smtest::tinyGltf());
+  expectError("convert " + in + " /nonexistent/dir/out.glb", "cannot write /nonexistent/dir/out.glb");
+}
+
+}  // namespace
