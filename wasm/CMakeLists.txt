@@ -21,7 +21,7 @@ if(EMSCRIPTEN)
     --bind -fwasm-exceptions -sMODULARIZE=1 -sEXPORT_ES6=1 -sALLOW_MEMORY_GROWTH=1
     -sMAXIMUM_MEMORY=2GB -sENVIRONMENT=web,worker,node -sEXPORT_NAME=createSphereMorph)
 else()
-  add_executable(spheremorph cli/main.cpp)
+  add_executable(spheremorph cli/main.cpp cli/bench.cpp)
   target_link_libraries(spheremorph PRIVATE spheremorph_core)
   set_target_properties(spheremorph PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 endif()

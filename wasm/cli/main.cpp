@@ -4,6 +4,7 @@
 //   spheremorph convert IN OUT.glb           round trip through the Character (GLB export)
 //   spheremorph suggest-pairs A B            a major-joint pairing {"pairs": [[a, b], ...]}
 //   spheremorph generate DIR                 writes the built-in characters DIR/<id>.glb
+//   spheremorph bench [STAGE] [FILE...]      timings (see bench.h)
 //
 // FILE may be a .glb/.gltf path or builtin:<id> (biped, quadruped, hexapod). Any failure prints
 // "error: <what, where>" on stderr and exits with status 2.
@@ -14,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "bench.h"
 #include "builtin/builtin.h"
 #include "common/error.h"
 #include "io/gltf_load.h"
@@ -25,7 +27,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: spheremorph inspect FILE [--json] | convert IN OUT.glb | suggest-pairs A B | "
-    "generate DIR";
+    "generate DIR | bench [load|generate] [FILE...]";
 
 struct UsageError : sm::InputError {
   using sm::InputError::InputError;
@@ -95,6 +97,7 @@ int run(const std::vector<std::string>& args) {
     }
     return 0;
   }
+  if (cmd == "bench") return smcli::bench({args.begin() + 1, args.end()});
   throw UsageError("unknown command '" + cmd + "' (" + std::string(kUsage) + ")");
 }
 

@@ -1,0 +1,77 @@
+#include "bench.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+
+#include "builtin/builtin.h"
+#include "common/error.h"
+#include "io/gltf_load.h"
+#include "io/gltf_save.h"
+#include "mesh/topology.h"
+
+namespace smcli {
+namespace {
+
+double bestSeconds(int repeats, const std::function<void()>& work) {
+  double best = 1e300;
+  for (int r = 0; r < repeats; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    work();
+    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  return best;
+}
+
+std::vector<uint8_t> readBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw sm::InputError("cannot open " + path);
+  return std::vector<uint8_t>(std::istreambuf_iterator<char>(in), {});
+}
+
+}  // namespace
+
+int bench(const std::vector<std::string>& args) {
+  std::string stage = "all";
+  std::vector<std::string> files;
+  for (const std::string& a : args) {
+    if (a == "load" || a == "generate" || a == "all") stage = a;
+    else files.push_back(a);
+  }
+  constexpr int kRepeats = 3;
+  std::printf("%-24s %-9s %9s %10s %14s\n", "input", "stage", "triangles", "seconds", "triangles/s");
+  std::vector<std::pair<std::string, std::vector<uint8_t>>> inputs;
+  if (stage == "all" || stage == "generate") {
+    for (const sm::BuiltinInfo& b : sm::builtinCharacters()) {
+      sm::Character c;
+      const double s = bestSeconds(kRepeats, [&] { c = b.make(); });
+      std::printf("%-24s %-9s %9d %10.4f %14.0f\n", ("builtin:" + b.id).c_str(), "generate",
+                  c.mesh.triangleCount(), s, c.mesh.triangleCount() / s);
+      if (files.empty()) inputs.emplace_back("builtin:" + b.id, sm::saveGlb(c));
+    }
+  }
+  if (stage == "generate") return 0;
+  if (files.empty()) {
+    const std::filesystem::path shared = "../shared/characters";
+    if (std::filesystem::is_directory(shared))
+      for (const auto& e : std::filesystem::directory_iterator(shared))
+        if (e.path().extension() == ".glb") files.push_back(e.path().string());
+    std::sort(files.begin(), files.end());
+  }
+  for (const std::string& f : files) inputs.emplace_back(std::filesystem::path(f).filename().string(), readBytes(f));
+  for (const auto& [name, bytes] : inputs) {
+    int triangles = 0;
+    const double s = bestSeconds(kRepeats, [&] {
+      sm::Character c = sm::loadGltf(bytes, name);
+      sm::analyzeTopology(c.mesh.vertexCount(), c.mesh.triangles);
+      triangles = c.mesh.triangleCount();
+    });
+    std::printf("%-24s %-9s %9d %10.4f %14.0f\n", name.c_str(), "load", triangles, s, triangles / s);
+  }
+  return 0;
+}
+
+}  // namespace smcli
