@@ -1,0 +1,138 @@
+// Shared helpers of the e2e specs: a `page` that fails the test on any console error or uncaught
+// exception, waiting for the page to settle, counting rendered pixels, and a tiny glTF.
+import { test as base, expect } from '@playwright/test';
+
+export { expect };
+
+export const test = base.extend({
+  page: async ({ page }, use) => {
+    const problems = [];
+    page.on('console', (message) => {
+      if (message.type() === 'error') problems.push(`console error: ${message.text()}`);
+    });
+    page.on('pageerror', (error) => problems.push(`uncaught: ${error.message}`));
+    await use(page);
+    expect(problems, 'no console errors or uncaught exceptions').toEqual([]);
+  },
+});
+
+/** Opens the page (optionally with a hash) and waits until both characters are loaded. */
+export async function openApp(page, hash = '') {
+  await page.goto(`/${hash}`, { waitUntil: 'domcontentloaded' });
+  await settle(page);
+}
+
+/** Waits until the core is ready, no load is running, and both sides show a character. */
+export async function settle(page) {
+  await page.waitForFunction(() => {
+    const s = window.__spheremorph?.state();
+    return s && s.coreReady && s.idle && s.A.joints.length > 0 && s.B.joints.length > 0;
+  }, null, { timeout: 30_000 });
+}
+
+export const state = (page) => page.evaluate(() => window.__spheremorph.state());
+
+/** Stops the clips so that bones stay where they were measured. */
+export async function pause(page) {
+  const toggle = page.locator('#play-toggle');
+  if ((await toggle.getAttribute('aria-pressed')) === 'true') await toggle.click();
+  await expect(toggle).toHaveAttribute('aria-pressed', 'false');
+}
+
+/**
+ * A bone of `side` that a click picks unambiguously, away from the main root (already paired):
+ * {joint, name, x, y}. Prefers bones far from the other bones' click points.
+ */
+export async function clickableBone(page, side, avoid = []) {
+  const bones = await page.evaluate((s) => window.__spheremorph.bonesScreenPositions(s), side);
+  const { [side]: info } = await state(page);
+  const rootName = (await state(page)).pairs[0]?.[side === 'A' ? 0 : 1];
+  const candidates = bones.filter((b) => b.unambiguous && b.name !== rootName && !avoid.includes(b.name));
+  expect(candidates.length, `${side} has a bone that can be clicked (of ${info.joints.length})`).toBeGreaterThan(0);
+  const spread = (b) => Math.min(...bones.filter((o) => o !== b).map((o) => Math.hypot(o.x - b.x, o.y - b.y)));
+  return candidates.sort((p, q) => spread(q) - spread(p))[0];
+}
+
+/**
+ * Counts, in a real screenshot of the 3D view, the pixels that differ from the clear colour in
+ * the left and right thirds: {left, right, total}.
+ */
+export async function renderedPixels(page) {
+  const canvas = page.locator('#viewport canvas');
+  const png = await canvas.screenshot();
+  return page.evaluate(async (base64) => {
+    const blob = await (await fetch(`data:image/png;base64,${base64}`)).blob();
+    const bitmap = await createImageBitmap(blob);
+    const c = new OffscreenCanvas(bitmap.width, bitmap.height);
+    const g = c.getContext('2d');
+    g.drawImage(bitmap, 0, 0);
+    const { data, width, height } = g.getImageData(0, 0, bitmap.width, bitmap.height);
+    const clear = [0x1d, 0x24, 0x30];
+    let left = 0;
+    let right = 0;
+    for (let y = 0; y < height; y++) {
+      for (let x = 0; x < width; x++) {
+        const i = 4 * (y * width + x);
+        const differs = Math.abs(data[i] - clear[0]) + Math.abs(data[i + 1] - clear[1]) + Math.abs(data[i + 2] - clear[2]) > 24;
+        if (!differs) continue;
+        if (x < width / 3) left++;
+        else if (x >= (2 * width) / 3) right++;
+      }
+    }
+    return { left, right, total: width * height };
+  }, png.toString('base64'));
+}
+
+/**
+ * A tiny valid skinned glTF (a tetrahedron on two joints, one clip) whose joint names are given,
+ * with its buffer embedded as a data URI. Returns the JSON text.
+ */
+export function tinyGltf({ rootName, childName, clipName = 'Wave' }) {
+  const f32 = (values) => Buffer.from(new Float32Array(values).buffer);
+  const positions = f32([0, 0, 0.5, 0.5, 0, -0.3, -0.5, 0, -0.3, 0, 1.5, 0]);
+  const indices = Buffer.from(new Uint16Array([0, 2, 1, 0, 1, 3, 1, 2, 3, 2, 0, 3, 0, 0]).buffer); // 2 pad
+  const joints = Buffer.from(new Uint8Array([0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0]));
+  const weights = f32([1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0]);
+  const ibm = f32([1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, -1, 0, 1]);
+  const times = f32([0, 1]);
+  const rotations = f32([0, 0, 0, 1, 0, 0, 0.3826834, 0.9238795]);
+  const parts = [positions, indices, joints, weights, ibm, times, rotations];
+  const views = [];
+  let offset = 0;
+  for (const part of parts) {
+    views.push({ buffer: 0, byteOffset: offset, byteLength: part.length });
+    offset += part.length;
+  }
+  const data = Buffer.concat(parts);
+  const gltf = {
+    asset: { version: '2.0', generator: 'spheremorph e2e' },
+    scene: 0,
+    scenes: [{ nodes: [0, 2] }],
+    nodes: [
+      { name: rootName, children: [1] },
+      { name: childName, translation: [0, 1, 0] },
+      { name: 'body', mesh: 0, skin: 0 },
+    ],
+    skins: [{ joints: [0, 1], inverseBindMatrices: 4, skeleton: 0 }],
+    meshes: [{ primitives: [{ attributes: { POSITION: 0, JOINTS_0: 2, WEIGHTS_0: 3 }, indices: 1 }] }],
+    animations: [
+      {
+        name: clipName,
+        samplers: [{ input: 5, output: 6, interpolation: 'LINEAR' }],
+        channels: [{ sampler: 0, target: { node: 1, path: 'rotation' } }],
+      },
+    ],
+    accessors: [
+      { bufferView: 0, componentType: 5126, count: 4, type: 'VEC3', min: [-0.5, 0, -0.3], max: [0.5, 1.5, 0.5] },
+      { bufferView: 1, componentType: 5123, count: 12, type: 'SCALAR' },
+      { bufferView: 2, componentType: 5121, count: 4, type: 'VEC4' },
+      { bufferView: 3, componentType: 5126, count: 4, type: 'VEC4' },
+      { bufferView: 4, componentType: 5126, count: 2, type: 'MAT4' },
+      { bufferView: 5, componentType: 5126, count: 2, type: 'SCALAR', min: [0], max: [1] },
+      { bufferView: 6, componentType: 5126, count: 2, type: 'VEC4' },
+    ],
+    bufferViews: views,
+    buffers: [{ byteLength: data.length, uri: `data:application/octet-stream;base64,${data.toString('base64')}` }],
+  };
+  return JSON.stringify(gltf);
+}

@@ -1,0 +1,187 @@
+// The page's controls: per-side panels (source, clip, progress, summary, joint tree), the pairs
+// list, the error area and drag and drop. Text from files is only ever set with textContent.
+import { JointTree } from './joint-tree.js';
+import { BUILTINS, describeSource } from './sources.js';
+
+/** The error area: messages stay until dismissed (the newest few are kept). */
+export class ErrorArea {
+  constructor(element, keep = 6) {
+    this.element = element;
+    this.keep = keep;
+  }
+
+  show(message) {
+    const entry = document.createElement('div');
+    entry.className = 'error';
+    const text = document.createElement('span');
+    text.textContent = message;
+    const dismiss = document.createElement('button');
+    dismiss.type = 'button';
+    dismiss.textContent = '×';
+    dismiss.title = 'Dismiss';
+    dismiss.addEventListener('click', () => entry.remove());
+    entry.append(text, dismiss);
+    this.element.append(entry);
+    while (this.element.children.length > this.keep) this.element.firstElementChild.remove();
+  }
+
+  clear() {
+    this.element.replaceChildren();
+  }
+}
+
+/** The controls of one side. */
+export class SidePanel {
+  /**
+   * @param {HTMLElement} root  the side's <section>
+   * @param {object} handlers {onBuiltin(id), onFile(File), onClip(index), onSelectJoint(joint)}
+   */
+  constructor(root, { onBuiltin, onFile, onClip, onSelectJoint }) {
+    this.root = root;
+    const $ = (selector) => root.querySelector(selector);
+    this.builtin = $('.builtin-select');
+    this.file = $('.file-input');
+    this.sourceLabel = $('.source-label');
+    this.clip = $('.clip-select');
+    this.progress = $('.progress');
+    this.progressStage = $('.progress-stage');
+    this.progressBar = $('.progress progress');
+    this.summary = $('.summary');
+    this.tree = new JointTree($('.joint-tree'), onSelectJoint);
+
+    const none = new Option('(choose)', '');
+    none.disabled = true;
+    this.builtin.append(none, ...BUILTINS.map((b) => new Option(b.title, b.id)));
+    this.builtin.addEventListener('change', () => this.builtin.value && onBuiltin(this.builtin.value));
+    this.file.addEventListener('change', () => {
+      const [file] = this.file.files;
+      if (file) onFile(file);
+      this.file.value = ''; // picking the same file again loads it again
+    });
+    this.clip.addEventListener('change', () => onClip(Number(this.clip.value)));
+    const zone = $('.drop-zone');
+    acceptDrops(zone, () => zone, onFile);
+  }
+
+  setSource(source) {
+    this.builtin.value = source.startsWith('builtin:') ? source.slice(8) : '';
+    this.sourceLabel.textContent = describeSource(source);
+    this.sourceLabel.classList.toggle('local', source.startsWith('local:'));
+  }
+
+  /** clips: the summary's [{name, duration}]; selected: index or -1 (rest pose). */
+  setClips(clips, selected) {
+    const options = clips.map((clip, i) => new Option(`${clip.name} (${clip.duration.toFixed(2)} s)`, String(i)));
+    this.clip.replaceChildren(new Option('(rest pose)', '-1'), ...options);
+    this.clip.value = String(selected);
+  }
+
+  showProgress(stage, fraction) {
+    this.progress.hidden = false;
+    this.progressStage.textContent = stage;
+    this.progressBar.value = fraction;
+  }
+
+  hideProgress() {
+    this.progress.hidden = true;
+  }
+
+  setSummary(s) {
+    const parts = [
+      `${s.vertices} vertices`,
+      `${s.triangles} triangles`,
+      `${s.joints} joints`,
+      `${s.clips.length} clip${s.clips.length === 1 ? '' : 's'}`,
+    ];
+    if (s.pieces !== 1) parts.push(`${s.pieces} pieces`);
+    if (s.holes) parts.push(`${s.holes} holes`);
+    if (s.genus) parts.push(`genus ${s.genus}`);
+    const title = document.createElement('strong');
+    title.textContent = s.name;
+    this.summary.replaceChildren(title, document.createTextNode(`: ${parts.join(', ')}`));
+  }
+}
+
+/** The list of pairs, each in its colour, removable except for the root pair. */
+export class PairsList {
+  constructor(list, onRemove) {
+    this.list = list;
+    list.addEventListener('click', (event) => {
+      const button = event.target.closest('button[data-pair]');
+      if (button) onRemove(Number(button.dataset.pair));
+    });
+  }
+
+  /** pairs: [{a, b, colour, root}] */
+  render(pairs) {
+    this.list.replaceChildren(
+      ...pairs.map((pair, i) => {
+        const item = document.createElement('li');
+        item.className = 'pair';
+        item.dataset.a = pair.a;
+        item.dataset.b = pair.b;
+        item.style.setProperty('--pair-colour', pair.colour);
+        const swatch = document.createElement('span');
+        swatch.className = 'swatch';
+        const a = document.createElement('span');
+        a.className = 'pair-a';
+        a.textContent = pair.a;
+        const arrow = document.createTextNode(' ↔ ');
+        const b = document.createElement('span');
+        b.className = 'pair-b';
+        b.textContent = pair.b;
+        item.append(swatch, a, arrow, b);
+        if (pair.root) {
+          const note = document.createElement('span');
+          note.className = 'root-note';
+          note.textContent = ' (main roots)';
+          item.append(note);
+        } else {
+          const remove = document.createElement('button');
+          remove.type = 'button';
+          remove.className = 'remove-pair';
+          remove.dataset.pair = String(i);
+          remove.textContent = 'Remove';
+          remove.setAttribute('aria-label', `Remove pair ${pair.a} and ${pair.b}`);
+          item.append(remove);
+        }
+        return item;
+      }),
+    );
+  }
+}
+
+/**
+ * Makes `target` accept dropped files: onFile(file) for the first file. highlight(event) returns
+ * the element to mark while dragging over (or null).
+ */
+export function acceptDrops(target, highlight, onFile) {
+  let marked = null;
+  const unmark = () => {
+    marked?.classList.remove('drag-over');
+    marked = null;
+  };
+  target.addEventListener('dragover', (event) => {
+    if (!event.dataTransfer?.types.includes('Files')) return;
+    event.preventDefault();
+    event.stopPropagation();
+    event.dataTransfer.dropEffect = 'copy';
+    const element = highlight(event);
+    if (element !== marked) {
+      unmark();
+      marked = element;
+      marked?.classList.add('drag-over');
+    }
+  });
+  target.addEventListener('dragleave', (event) => {
+    if (!target.contains(event.relatedTarget)) unmark();
+  });
+  target.addEventListener('drop', (event) => {
+    event.preventDefault();
+    event.stopPropagation();
+    const element = marked;
+    unmark();
+    const [file] = event.dataTransfer?.files ?? [];
+    if (file) onFile(file, element, event);
+  });
+}

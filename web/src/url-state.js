@@ -1,0 +1,54 @@
+// The page's setup in the URL, so a link reproduces it.
+//
+//   #a=<source>&b=<source>&pairs=<url-encoded JSON {"pairs": [["jointOfA", "jointOfB"], ...]}>
+//
+// A <source> is `builtin:<id>` (biped, quadruped, hexapod: public/characters/<id>.glb), an
+// http(s) URL, or a URL relative to the page. A file loaded from disk cannot be in a link; it is
+// written as `local:<file name>` so that opening the link says which file to pick again.
+// The query form `?a=<source>&b=<source>` is accepted too (for a link typed by hand); the hash
+// wins where both name a side. The page writes only the hash, with history.replaceState.
+// Example: #a=builtin:biped&b=builtin:quadruped&pairs=%7B%22pairs%22%3A%5B%5B%22hips%22%2C%22pelvis%22%5D%5D%7D
+
+const NAME = 'url-state';
+
+export const DEFAULT_SOURCES = Object.freeze({ A: 'builtin:biped', B: 'builtin:quadruped' });
+
+/**
+ * Reads the setup from a location. Returns {sources: {A, B}, pairs: object|null, problems: []}.
+ * Sources missing from the URL are the defaults.
+ */
+export function readUrlState(location = window.location) {
+  const problems = [];
+  const hash = new URLSearchParams(location.hash.replace(/^#/, ''));
+  const query = new URLSearchParams(location.search);
+  const pick = (key) => hash.get(key) || query.get(key) || null;
+  const sources = { A: pick('a') || DEFAULT_SOURCES.A, B: pick('b') || DEFAULT_SOURCES.B };
+  let pairs = null;
+  const text = hash.get('pairs');
+  if (text) {
+    try {
+      pairs = JSON.parse(text);
+      if (!pairs || !Array.isArray(pairs.pairs)) throw new Error('no "pairs" array');
+    } catch (err) {
+      problems.push(`${NAME}: the pairs in the link cannot be read (${err.message}); starting from the root pair`);
+      pairs = null;
+    }
+  }
+  return { sources, pairs, problems };
+}
+
+/** The hash for a setup ({sources: {A, B}, pairs}); ':' and '/' of sources stay readable. */
+export function hashFor({ sources, pairs }) {
+  const encode = (value) => encodeURIComponent(value).replace(/%3A/gi, ':').replace(/%2F/gi, '/');
+  const parts = [`a=${encode(sources.A)}`, `b=${encode(sources.B)}`];
+  if (pairs) parts.push(`pairs=${encodeURIComponent(JSON.stringify(pairs))}`);
+  return `#${parts.join('&')}`;
+}
+
+/** Writes the setup into the hash without reloading or adding a history entry. */
+export function writeUrlState(state) {
+  const hash = hashFor(state);
+  if (hash !== window.location.hash) {
+    window.history.replaceState(null, '', `${window.location.pathname}${window.location.search}${hash}`);
+  }
+}

@@ -1,0 +1,152 @@
+// The 3D view: renderer, lights, camera with orbit controls, the two characters side by side,
+// the animation clock, and bone picking by click (a click, not an orbit drag).
+import * as THREE from 'three';
+import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+import { bonesNear, clickPointOf, projectPoints } from './bone-picking.js';
+
+const NAME = 'viewer';
+export const CLEAR_COLOUR = '#1d2430';
+export const DISPLAY_HEIGHT = 1.8;
+/** Where each side's character stands (scene x). */
+export const STAND_X = Object.freeze({ A: -1.25, B: 1.25 });
+
+/**
+ * True when WebGL is drawn by a software rasterizer (SwiftShader, llvmpipe): multisampling then
+ * costs about half the frame rate, so the view does without it.
+ */
+function softwareRendered() {
+  const gl = document.createElement('canvas').getContext('webgl2');
+  if (!gl) return false;
+  const info = gl.getExtension('WEBGL_debug_renderer_info');
+  const renderer = String(gl.getParameter(info ? info.UNMASKED_RENDERER_WEBGL : gl.RENDERER));
+  gl.getExtension('WEBGL_lose_context')?.loseContext();
+  return /swiftshader|llvmpipe|software/i.test(renderer);
+}
+
+export class Viewer {
+  /**
+   * @param {HTMLElement} container
+   * @param {object} options {onPick(side, joint), onPickNothing()}
+   */
+  constructor(container, { onPick = () => {}, onPickNothing = () => {} } = {}) {
+    this.container = container;
+    this.onPick = onPick;
+    this.onPickNothing = onPickNothing;
+    try {
+      this.renderer = new THREE.WebGLRenderer({ antialias: !softwareRendered() });
+    } catch (err) {
+      throw new Error(`${NAME}: WebGL is not available: ${err.message}`);
+    }
+    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio, 2));
+    this.renderer.setClearColor(CLEAR_COLOUR);
+    this.renderer.outputColorSpace = THREE.SRGBColorSpace;
+    container.prepend(this.renderer.domElement);
+
+    this.scene = new THREE.Scene();
+    this.scene.add(new THREE.HemisphereLight('#dfe8ff', '#3a3226', 2.2));
+    const sun = new THREE.DirectionalLight('#ffffff', 2.2);
+    sun.position.set(2, 4, 3);
+    this.scene.add(sun);
+
+    this.camera = new THREE.PerspectiveCamera(35, 1, 0.05, 100);
+    this.camera.position.set(0, DISPLAY_HEIGHT * 0.75, 6);
+    this.controls = new OrbitControls(this.camera, this.renderer.domElement);
+    this.controls.target.set(0, DISPLAY_HEIGHT * 0.5, 0);
+    this.controls.addEventListener('change', () => (this.dirty = true));
+
+    this.views = { A: null, B: null };
+    this.playing = true;
+    this.dirty = true;
+    this.timer = new THREE.Timer();
+    this.timer.connect(document); // no jump in the clip after the tab was hidden
+
+    this.resizeObserver = new ResizeObserver(() => this.resize());
+    this.resizeObserver.observe(container);
+    this.resize();
+    this.listenForClicks();
+    this.renderer.setAnimationLoop((timestamp) => this.frame(timestamp));
+  }
+
+  /** Puts a CharacterView on a side (disposing the one it replaces). */
+  setView(side, view) {
+    this.views[side]?.dispose();
+    this.views[side] = view;
+    if (view) this.scene.add(view.root);
+    this.dirty = true;
+  }
+
+  setPlaying(playing) {
+    this.playing = playing;
+    this.timer.update();
+    this.dirty = true;
+  }
+
+  redraw() {
+    this.dirty = true;
+  }
+
+  resize() {
+    const { clientWidth: w, clientHeight: h } = this.container;
+    if (w === 0 || h === 0) return;
+    this.renderer.setSize(w, h);
+    this.camera.aspect = w / h;
+    // Frame both characters: a box about 4.8 wide and 2.5 high around the target.
+    const half = THREE.MathUtils.degToRad(this.camera.fov / 2);
+    const distance = Math.max(1.25 / Math.tan(half), 2.4 / (Math.tan(half) * this.camera.aspect));
+    const dir = this.camera.position.clone().sub(this.controls.target);
+    if (dir.lengthSq() < 1e-9) dir.set(0, 0.25, 1);
+    this.camera.position.copy(this.controls.target).addScaledVector(dir.normalize(), distance);
+    this.camera.updateProjectionMatrix();
+    this.controls.update();
+    this.dirty = true;
+  }
+
+  frame(timestamp) {
+    this.timer.update(timestamp);
+    const dt = Math.min(this.timer.getDelta(), 0.1);
+    if (this.playing) {
+      for (const view of Object.values(this.views)) view?.update(dt);
+      this.dirty = true;
+    }
+    if (!this.dirty) return;
+    this.dirty = false;
+    this.renderer.render(this.scene, this.camera);
+  }
+
+  /** Screen (CSS pixel, page client coordinates) positions of a side's joints and click points. */
+  screenJoints(side) {
+    const view = this.views[side];
+    if (!view) return [];
+    this.camera.updateMatrixWorld();
+    const rect = this.renderer.domElement.getBoundingClientRect();
+    const screen = projectPoints(view.jointPositions(), this.camera, rect);
+    return screen.map((s, j) => ({ ...s, click: clickPointOf(screen, view.parents, j) }));
+  }
+
+  /** The bones of both sides near a client point, nearest first: [{side, joint, distance}]. */
+  bonesAt(x, y) {
+    const hits = [];
+    for (const side of ['A', 'B']) {
+      const view = this.views[side];
+      if (!view) continue;
+      const screen = this.screenJoints(side);
+      for (const hit of bonesNear(screen, view.parents, x, y)) hits.push({ side, ...hit });
+    }
+    return hits.sort((a, b) => a.distance - b.distance);
+  }
+
+  listenForClicks() {
+    const canvas = this.renderer.domElement;
+    let down = null;
+    canvas.addEventListener('pointerdown', (event) => {
+      down = event.button === 0 ? { x: event.clientX, y: event.clientY } : null;
+    });
+    canvas.addEventListener('pointerup', (event) => {
+      if (!down || Math.hypot(event.clientX - down.x, event.clientY - down.y) > 4) return;
+      down = null;
+      const [hit] = this.bonesAt(event.clientX, event.clientY);
+      if (hit) this.onPick(hit.side, hit.joint);
+      else this.onPickNothing();
+    });
+  }
+}

@@ -1,0 +1,82 @@
+// The page's side of the core worker: promise-based requests with progress callbacks.
+// The page never blocks: every request is answered asynchronously by the worker.
+import { Request } from './worker-protocol.js';
+
+const NAME = 'worker-client';
+
+export class WorkerClient {
+  /**
+   * @param {object} [options]
+   * @param {(state: 'ready'|'failed', message?: string) => void} [options.onStatus]
+   */
+  constructor({ onStatus = () => {} } = {}) {
+    this.onStatus = onStatus;
+    this.nextId = 1;
+    this.pending = new Map(); // id -> {resolve, reject, onProgress}
+    this.worker = new Worker(new URL('./worker.js', import.meta.url), { type: 'module', name: 'spheremorph-core' });
+    this.worker.onmessage = (event) => this.receive(event.data);
+    this.worker.onerror = (event) => {
+      event.preventDefault?.();
+      this.fail(`${NAME}: the core worker failed: ${event.message || 'script error'}`);
+    };
+    this.worker.onmessageerror = () => this.fail(`${NAME}: a worker message could not be read`);
+  }
+
+  fail(message) {
+    this.onStatus('failed', message);
+    for (const { reject } of this.pending.values()) reject(new Error(message));
+    this.pending.clear();
+  }
+
+  receive(msg) {
+    if (msg.type === 'ready') {
+      this.onStatus('ready');
+      return;
+    }
+    if (msg.id === null && msg.type === 'error') {
+      this.fail(msg.message);
+      return;
+    }
+    const entry = this.pending.get(msg.id);
+    if (!entry) return;
+    switch (msg.type) {
+      case 'progress':
+        entry.onProgress(msg.stage, msg.fraction);
+        break;
+      case 'result':
+        this.pending.delete(msg.id);
+        entry.resolve(msg.result);
+        break;
+      case 'error':
+        this.pending.delete(msg.id);
+        entry.reject(new Error(msg.message));
+        break;
+      default:
+        this.pending.delete(msg.id);
+        entry.reject(new Error(`${NAME}: unknown reply type ${String(msg.type)}`));
+    }
+  }
+
+  request(make, onProgress = () => {}, transfer = []) {
+    const id = this.nextId++;
+    return new Promise((resolve, reject) => {
+      this.pending.set(id, { resolve, reject, onProgress });
+      this.worker.postMessage(make(id), transfer);
+    });
+  }
+
+  /** Loads bytes into slot 'A' or 'B'; resolves with the summary. The buffer is transferred. */
+  load(slot, name, bytes, onProgress) {
+    return this.request((id) => Request.load(id, slot, name, bytes), onProgress, [bytes]);
+  }
+
+  /** Resolves with {pairs: [[a, b], ...]} proposed by the core. */
+  suggestPairs() {
+    return this.request((id) => Request.suggestPairs(id));
+  }
+
+  /** Resolves when the core accepts the pairing; rejects with its message otherwise. */
+  checkPairs(pairing) {
+    return this.request((id) => Request.checkPairs(id, pairing));
+  }
+}
