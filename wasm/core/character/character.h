@@ -61,11 +61,13 @@ struct Mesh {
   std::vector<int> triangleMaterial;          // per triangle, index into Character::materials
   std::vector<Vec3f> cornerNormals;           // 3 per triangle (corner 3t+k); empty if none
   std::vector<Vec2f> cornerUVs;               // 3 per triangle, TEXCOORD_0; empty if none
+  std::vector<Vec4f> cornerColors;            // 3 per triangle, COLOR_0 (linear RGBA); empty if none
 
   int vertexCount() const { return static_cast<int>(positions.size()); }
   int triangleCount() const { return static_cast<int>(triangles.size()); }
   bool hasNormals() const { return !cornerNormals.empty(); }
   bool hasUVs() const { return !cornerUVs.empty(); }
+  bool hasColors() const { return !cornerColors.empty(); }
 };
 
 /// Skin weights of every vertex, all influences kept, normalized to sum 1 (compressed rows).

@@ -14,6 +14,7 @@ using Mat4 = Eigen::Matrix4d;
 using Quat = Eigen::Quaterniond;
 using Vec2f = Eigen::Vector2f;
 using Vec3f = Eigen::Vector3f;
+using Vec4f = Eigen::Vector4f;
 
 /// A node's local transform as glTF stores it: T * R * S.
 struct Transform {

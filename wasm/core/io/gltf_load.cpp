@@ -121,6 +121,7 @@ struct PrimitiveData {
   std::vector<Vec3> positions;
   std::vector<Vec3f> normals;  // per stored vertex, may be empty
   std::vector<Vec2f> uvs;      // per stored vertex, may be empty
+  std::vector<Vec4f> colors;   // per stored vertex (COLOR_0), may be empty
   std::vector<std::vector<std::pair<int, float>>> influences;  // character joint, weight
   std::vector<std::array<int, 3>> triangles;
   int material = -1;
@@ -362,6 +363,16 @@ class Loader {
       d.uvs.resize(V);
       for (std::size_t i = 0; i < V; ++i) d.uvs[i] = uvTransform.apply(Vec2f(uv[2 * i], uv[2 * i + 1]));
     }
+    if (int ci = attr("COLOR_0"); ci >= 0) {
+      int components = 0;
+      std::vector<float> col = readFloatAccessor(model_, ci, "COLOR_0 of " + place, -1, &components);
+      if ((components != 3 && components != 4) || col.size() / components != V)
+        throw InputError(place + ": COLOR_0 must be one VEC3 or VEC4 per vertex");
+      d.colors.resize(V);
+      for (std::size_t i = 0; i < V; ++i)
+        d.colors[i] = Vec4f(col[components * i], col[components * i + 1], col[components * i + 2],
+                            components == 4 ? col[components * i + 3] : 1.0f);
+    }
     if (skin >= 0) readInfluences(prim, place, skin, &d);
     d.triangles = readTriangles(model_, prim, V, place);
     return d;
@@ -480,6 +491,7 @@ class Loader {
 
     const bool anyNormals = std::any_of(prims.begin(), prims.end(), [](auto& p) { return !p.normals.empty(); });
     const bool anyUVs = std::any_of(prims.begin(), prims.end(), [](auto& p) { return !p.uvs.empty(); });
+    const bool anyColors = std::any_of(prims.begin(), prims.end(), [](auto& p) { return !p.colors.empty(); });
     std::set<std::array<int, 3>> seen;
     std::size_t base = 0;
     int degenerate = 0, duplicate = 0;
@@ -502,6 +514,7 @@ class Loader {
           if (anyNormals)
             mesh.cornerNormals.push_back(p.normals.empty() ? faceNormal.cast<float>() : p.normals[t[k]]);
           if (anyUVs) mesh.cornerUVs.push_back(p.uvs.empty() ? Vec2f::Zero() : p.uvs[t[k]]);
+          if (anyColors) mesh.cornerColors.push_back(p.colors.empty() ? Vec4f::Ones() : p.colors[t[k]]);
         }
       }
       base += p.positions.size();

@@ -72,6 +72,14 @@ Vec3f unitOr(const Vec3f& n, const Vec3f& fallback) {
   return len > 1e-12f ? Vec3f(n / len) : fallback;
 }
 
+// A key that is equal for equal colours (8 bits per channel are plenty for keying).
+Eigen::Index colorKey(const Vec4f& c) {
+  Eigen::Index key = 0;
+  for (int i = 0; i < 4; ++i)
+    key = key * 4096 + static_cast<Eigen::Index>(std::clamp(c[i], 0.0f, 1.0f) * 4095.0f + 0.5f);
+  return key;
+}
+
 // Writes `mesh` as a glTF mesh with one primitive per material; with `skin`, JOINTS/WEIGHTS.
 int writeMesh(tinygltf::Model& model, BufferWriter& writer, const Mesh& mesh, const std::string& name,
               const SkinWeights* skin) {
@@ -87,8 +95,8 @@ int writeMesh(tinygltf::Model& model, BufferWriter& writer, const Mesh& mesh, co
 
   for (int material : materials) {
     // Split welded vertices again where corner attributes differ.
-    std::map<std::tuple<int, float, float, float, float, float>, uint32_t> corner;
-    std::vector<float> pos, nor, uv;
+    std::map<std::tuple<int, float, float, float, float, float, Eigen::Index>, uint32_t> corner;
+    std::vector<float> pos, nor, uv, col;
     std::vector<uint32_t> indices;
     std::vector<int> sourceVertex;
     for (int t = 0; t < mesh.triangleCount(); ++t) {
@@ -100,7 +108,10 @@ int writeMesh(tinygltf::Model& model, BufferWriter& writer, const Mesh& mesh, co
         const int v = mesh.triangles[t][k];
         const Vec3f n = mesh.hasNormals() ? unitOr(mesh.cornerNormals[3 * t + k], face) : Vec3f::Zero();
         const Vec2f u = mesh.hasUVs() ? mesh.cornerUVs[3 * t + k] : Vec2f::Zero();
-        auto key = std::make_tuple(v, n.x(), n.y(), n.z(), u.x(), u.y());
+        // Colours split vertices too: key them by the corner that first had the colour.
+        const Vec4f color = mesh.hasColors() ? mesh.cornerColors[3 * t + k] : Vec4f::Zero();
+        auto key = std::make_tuple(v, n.x(), n.y(), n.z(), u.x(), u.y(),
+                                   mesh.hasColors() ? colorKey(color) : Eigen::Index(0));
         auto [it, added] = corner.emplace(key, static_cast<uint32_t>(sourceVertex.size()));
         if (added) {
           sourceVertex.push_back(v);
@@ -108,6 +119,7 @@ int writeMesh(tinygltf::Model& model, BufferWriter& writer, const Mesh& mesh, co
           pos.insert(pos.end(), {float(p.x()), float(p.y()), float(p.z())});
           if (mesh.hasNormals()) nor.insert(nor.end(), {n.x(), n.y(), n.z()});
           if (mesh.hasUVs()) uv.insert(uv.end(), {u.x(), u.y()});
+          if (mesh.hasColors()) col.insert(col.end(), {color[0], color[1], color[2], color[3]});
         }
         indices.push_back(it->second);
       }
@@ -120,6 +132,8 @@ int writeMesh(tinygltf::Model& model, BufferWriter& writer, const Mesh& mesh, co
       prim.attributes["NORMAL"] = writer.accessor(nor, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, 3, kArrayBuffer, false);
     if (mesh.hasUVs())
       prim.attributes["TEXCOORD_0"] = writer.accessor(uv, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, 2, kArrayBuffer, false);
+    if (mesh.hasColors())
+      prim.attributes["COLOR_0"] = writer.accessor(col, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, 4, kArrayBuffer, false);
     if (skin) {
       const std::size_t n = sourceVertex.size();
       for (int s = 0; s < sets; ++s) {

@@ -37,6 +37,7 @@ nlohmann::json summarize(const Character& c) {
   j["images"] = c.images.size();
   j["has_uvs"] = c.mesh.hasUVs();
   j["has_normals"] = c.mesh.hasNormals();
+  j["has_colors"] = c.mesh.hasColors();
   json accessories = json::array();
   for (const Accessory& a : c.accessories)
     accessories.push_back({{"name", a.name},
