@@ -16,28 +16,18 @@ using builtin::wave;
 Character makeBiped() {
   CreatureSpec s;
   s.name = "biped";
-  auto joint = [&](const char* name, int parent, double x, double y, double z) {
-    s.joints.push_back({name, parent, Vec3(x, y, z)});
-    return static_cast<int>(s.joints.size()) - 1;
-  };
-  auto cone = [&](int j, const Vec3& a, const Vec3& b, double ra, double rb, double k) {
-    s.solids.push_back(Primitive::cone(a, b, ra, rb, j, k));
-  };
-  auto blob = [&](int j, const Vec3& c, const Vec3& r, double k) {
-    s.solids.push_back(Primitive::ellipsoid(c, r, j, k));
-  };
 
-  const int hips = joint("Hips", -1, 0, 0.98, 0);
-  const int spine = joint("Spine", hips, 0, 1.10, 0);
-  const int chest = joint("Chest", spine, 0, 1.28, 0);
-  const int neck = joint("Neck", chest, 0, 1.49, 0);
-  const int head = joint("Head", neck, 0, 1.58, 0.01);
-  blob(hips, Vec3(0, 0.97, 0), Vec3(0.16, 0.11, 0.11), 0);
-  blob(spine, Vec3(0, 1.13, 0.0), Vec3(0.14, 0.13, 0.10), 0.06);
-  blob(chest, Vec3(0, 1.32, 0.0), Vec3(0.17, 0.16, 0.11), 0.06);
-  cone(neck, Vec3(0, 1.44, 0), Vec3(0, 1.59, 0.01), 0.055, 0.048, 0.04);
-  blob(head, Vec3(0, 1.66, 0.02), Vec3(0.09, 0.11, 0.10), 0.03);
-  cone(head, Vec3(0, 1.65, 0.08), Vec3(0, 1.63, 0.115), 0.018, 0.014, 0.02);  // nose
+  const int hips = s.addJoint("Hips", -1, 0, 0.98, 0);
+  const int spine = s.addJoint("Spine", hips, Vec3(0, 1.10, 0));
+  const int chest = s.addJoint("Chest", spine, Vec3(0, 1.28, 0));
+  const int neck = s.addJoint("Neck", chest, Vec3(0, 1.49, 0));
+  const int head = s.addJoint("Head", neck, Vec3(0, 1.58, 0.01));
+  s.addEllipsoid(hips, Vec3(0, 0.97, 0), Vec3(0.16, 0.11, 0.11), 0);
+  s.addEllipsoid(spine, Vec3(0, 1.13, 0.0), Vec3(0.14, 0.13, 0.10), 0.06);
+  s.addEllipsoid(chest, Vec3(0, 1.32, 0.0), Vec3(0.17, 0.16, 0.11), 0.06);
+  s.addCone(neck, Vec3(0, 1.44, 0), Vec3(0, 1.59, 0.01), 0.055, 0.048, 0.04);
+  s.addEllipsoid(head, Vec3(0, 1.66, 0.02), Vec3(0.09, 0.11, 0.10), 0.03);
+  s.addCone(head, Vec3(0, 1.65, 0.08), Vec3(0, 1.63, 0.115), 0.018, 0.014, 0.02);  // nose
 
   // Arms: down and out at 45 degrees, the forearm slightly forward.
   const Vec3 armDir = Vec3(std::sqrt(0.5), -std::sqrt(0.5), 0);
@@ -50,25 +40,25 @@ Character makeBiped() {
     const Vec3 elbow = sh1 + 0.28 * armDir + Vec3(0, 0, -0.01);
     const Vec3 wrist = elbow + 0.26 * armDir + Vec3(0, 0, 0.04);
     const Vec3 tip = wrist + 0.17 * armDir + Vec3(0, 0, 0.02);
-    const int shoulder = joint((std::string("Shoulder") + suf).c_str(), chest, X(sh0).x(), sh0.y(), sh0.z());
-    upperArm[side] = joint((std::string("UpperArm") + suf).c_str(), shoulder, X(sh1).x(), sh1.y(), sh1.z());
-    foreArm[side] = joint((std::string("Forearm") + suf).c_str(), upperArm[side], X(elbow).x(), elbow.y(), elbow.z());
-    const int hand = joint((std::string("Hand") + suf).c_str(), foreArm[side], X(wrist).x(), wrist.y(), wrist.z());
-    cone(shoulder, X(sh0), X(sh1), 0.06, 0.06, 0.04);
-    cone(upperArm[side], X(sh1), X(elbow), 0.056, 0.042, 0.03);
-    cone(foreArm[side], X(elbow), X(wrist), 0.042, 0.031, 0.02);
-    cone(hand, X(wrist), X(tip), 0.033, 0.03, 0.02);
+    const int shoulder = s.addJoint((std::string("Shoulder") + suf).c_str(), chest, X(sh0).x(), sh0.y(), sh0.z());
+    upperArm[side] = s.addJoint((std::string("UpperArm") + suf).c_str(), shoulder, X(sh1).x(), sh1.y(), sh1.z());
+    foreArm[side] = s.addJoint((std::string("Forearm") + suf).c_str(), upperArm[side], X(elbow).x(), elbow.y(), elbow.z());
+    const int hand = s.addJoint((std::string("Hand") + suf).c_str(), foreArm[side], X(wrist).x(), wrist.y(), wrist.z());
+    s.addCone(shoulder, X(sh0), X(sh1), 0.06, 0.06, 0.04);
+    s.addCone(upperArm[side], X(sh1), X(elbow), 0.056, 0.042, 0.03);
+    s.addCone(foreArm[side], X(elbow), X(wrist), 0.042, 0.031, 0.02);
+    s.addCone(hand, X(wrist), X(tip), 0.033, 0.03, 0.02);
 
     const Vec3 hip(0.10, 0.93, 0), knee(0.125, 0.52, 0.015), ankle(0.14, 0.09, -0.01);
     const Vec3 heel(0.14, 0.045, -0.03), ball(0.14, 0.035, 0.12), toeTip(0.14, 0.03, 0.19);
-    thigh[side] = joint((std::string("Thigh") + suf).c_str(), hips, X(hip).x(), hip.y(), hip.z());
-    shin[side] = joint((std::string("Shin") + suf).c_str(), thigh[side], X(knee).x(), knee.y(), knee.z());
-    foot[side] = joint((std::string("Foot") + suf).c_str(), shin[side], X(ankle).x(), ankle.y(), ankle.z());
-    toe[side] = joint((std::string("Toe") + suf).c_str(), foot[side], X(ball).x(), ball.y(), ball.z());
-    cone(thigh[side], X(hip), X(knee), 0.08, 0.055, 0.04);
-    cone(shin[side], X(knee), X(ankle), 0.052, 0.036, 0.02);
-    cone(foot[side], X(heel), X(ball), 0.045, 0.035, 0.02);
-    cone(toe[side], X(ball), X(toeTip), 0.034, 0.026, 0.015);
+    thigh[side] = s.addJoint((std::string("Thigh") + suf).c_str(), hips, X(hip).x(), hip.y(), hip.z());
+    shin[side] = s.addJoint((std::string("Shin") + suf).c_str(), thigh[side], X(knee).x(), knee.y(), knee.z());
+    foot[side] = s.addJoint((std::string("Foot") + suf).c_str(), shin[side], X(ankle).x(), ankle.y(), ankle.z());
+    toe[side] = s.addJoint((std::string("Toe") + suf).c_str(), foot[side], X(ball).x(), ball.y(), ball.z());
+    s.addCone(thigh[side], X(hip), X(knee), 0.08, 0.055, 0.04);
+    s.addCone(shin[side], X(knee), X(ankle), 0.052, 0.036, 0.02);
+    s.addCone(foot[side], X(heel), X(ball), 0.045, 0.035, 0.02);
+    s.addCone(toe[side], X(ball), X(toeTip), 0.034, 0.026, 0.015);
   }
 
   s.gridStep = 0.014;

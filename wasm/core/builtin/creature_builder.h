@@ -29,6 +29,23 @@ struct CreatureSpec {
   SolidSkinOptions skin;
   CreatureTextureStyle texture;
   WalkCycleSpec walk;             // joint indices into `joints`
+
+  /// Adds a joint at a bind-space position; returns its index.
+  int addJoint(const std::string& jointName, int parent, const Vec3& position) {
+    joints.push_back({jointName, parent, position});
+    return static_cast<int>(joints.size()) - 1;
+  }
+  int addJoint(const std::string& jointName, int parent, double x, double y, double z) {
+    return addJoint(jointName, parent, Vec3(x, y, z));
+  }
+  /// A round cone from a (radius ra) to b (radius rb) owned by `joint`, blended with smoothness k.
+  void addCone(int joint, const Vec3& a, const Vec3& b, double ra, double rb, double k) {
+    solids.push_back(Primitive::cone(a, b, ra, rb, joint, k));
+  }
+  /// An ellipsoid with centre c and radii r owned by `joint`, blended with smoothness k.
+  void addEllipsoid(int joint, const Vec3& c, const Vec3& r, double k) {
+    solids.push_back(Primitive::ellipsoid(c, r, joint, k));
+  }
 };
 
 /// Builds the character; the surface is checked to be one closed genus-0 manifold (an

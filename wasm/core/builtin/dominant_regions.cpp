@@ -4,17 +4,11 @@
 #include <map>
 #include <numeric>
 
+#include "mesh/disjoint_sets.h"
+
 namespace sm::builtin {
 
 namespace {
-
-int findRoot(std::vector<int>& parent, int x) {
-  while (parent[x] != x) {
-    parent[x] = parent[parent[x]];
-    x = parent[x];
-  }
-  return x;
-}
 
 // Makes joint j dominant at vertex v (see the header).
 void promote(SkinWeights& skin, int v, int j) {
@@ -47,22 +41,20 @@ int connectDominantRegions(const std::vector<std::array<int, 3>>& triangles, int
   for (int round = 0; round < rounds; ++round) {
     std::vector<int> dom(vertexCount);
     for (int v = 0; v < vertexCount; ++v) dom[v] = skin.joints[skin.offsets[v]];
-    std::vector<int> parent(vertexCount);
-    std::iota(parent.begin(), parent.end(), 0);
+    DisjointSets sets(vertexCount);
     for (const auto& t : triangles)
       for (int k = 0; k < 3; ++k) {
         const int a = t[k], b = t[(k + 1) % 3];
         if (dom[a] == dom[b]) {
-          const int ra = findRoot(parent, a), rb = findRoot(parent, b);
-          if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+          sets.unite(a, b);
         }
       }
     std::vector<int> size(vertexCount, 0);
-    for (int v = 0; v < vertexCount; ++v) ++size[findRoot(parent, v)];
+    for (int v = 0; v < vertexCount; ++v) ++size[sets.find(v)];
     // Largest patch of every joint (ties: lowest root).
     std::map<int, int> best;  // joint -> root
     for (int v = 0; v < vertexCount; ++v) {
-      const int r = findRoot(parent, v);
+      const int r = sets.find(v);
       auto it = best.find(dom[v]);
       if (it == best.end() || size[r] > size[it->second] ||
           (size[r] == size[it->second] && r < it->second))
@@ -76,7 +68,7 @@ int connectDominantRegions(const std::vector<std::array<int, 3>>& triangles, int
         if (dom[a] == dom[b]) continue;
         for (int s : {a, b}) {
           const int o = s == a ? b : a;
-          const int r = findRoot(parent, s);
+          const int r = sets.find(s);
           if (best[dom[s]] != r) ++votes[r][dom[o]];
         }
       }
@@ -92,7 +84,7 @@ int connectDominantRegions(const std::vector<std::array<int, 3>>& triangles, int
       target[root] = j;
     }
     for (int v = 0; v < vertexCount; ++v) {
-      auto it = target.find(findRoot(parent, v));
+      auto it = target.find(sets.find(v));
       if (it == target.end()) continue;
       promote(skin, v, it->second);
       ++changed;

@@ -17,24 +17,14 @@ using builtin::wave;
 Character makeHexapod() {
   CreatureSpec s;
   s.name = "hexapod";
-  auto joint = [&](const std::string& name, int parent, const Vec3& p) {
-    s.joints.push_back({name, parent, p});
-    return static_cast<int>(s.joints.size()) - 1;
-  };
-  auto cone = [&](int j, const Vec3& a, const Vec3& b, double ra, double rb, double k) {
-    s.solids.push_back(Primitive::cone(a, b, ra, rb, j, k));
-  };
-  auto blob = [&](int j, const Vec3& c, const Vec3& r, double k) {
-    s.solids.push_back(Primitive::ellipsoid(c, r, j, k));
-  };
 
-  const int body = joint("Body", -1, Vec3(0, 0.30, 0));  // the thorax
-  const int head = joint("Head", body, Vec3(0, 0.31, 0.17));
-  const int abdomen = joint("Abdomen", body, Vec3(0, 0.31, -0.17));
-  blob(body, Vec3(0, 0.30, 0), Vec3(0.12, 0.085, 0.18), 0);
-  blob(head, Vec3(0, 0.32, 0.24), Vec3(0.075, 0.07, 0.075), 0.04);
-  cone(abdomen, Vec3(0, 0.30, -0.15), Vec3(0, 0.32, -0.22), 0.05, 0.06, 0.03);  // waist
-  blob(abdomen, Vec3(0, 0.34, -0.38), Vec3(0.13, 0.10, 0.19), 0.04);
+  const int body = s.addJoint("Body", -1, Vec3(0, 0.30, 0));  // the thorax
+  const int head = s.addJoint("Head", body, Vec3(0, 0.31, 0.17));
+  const int abdomen = s.addJoint("Abdomen", body, Vec3(0, 0.31, -0.17));
+  s.addEllipsoid(body, Vec3(0, 0.30, 0), Vec3(0.12, 0.085, 0.18), 0);
+  s.addEllipsoid(head, Vec3(0, 0.32, 0.24), Vec3(0.075, 0.07, 0.075), 0.04);
+  s.addCone(abdomen, Vec3(0, 0.30, -0.15), Vec3(0, 0.32, -0.22), 0.05, 0.06, 0.03);  // waist
+  s.addEllipsoid(abdomen, Vec3(0, 0.34, -0.38), Vec3(0.13, 0.10, 0.19), 0.04);
 
   // Legs: attached along the thorax, pointing forward, sideways and backward.
   const char* pairName[3] = {"Front", "Middle", "Hind"};
@@ -51,12 +41,12 @@ Character makeHexapod() {
       const Vec3 p2 = p1 + 0.22 * d + Vec3(0, 0.17, 0);
       const Vec3 p3 = p2 + 0.26 * d + Vec3(0, -0.47, 0);
       const std::string pre = pairName[pair];
-      coxa[pair][side] = joint(pre + "Coxa" + suf, body, p0);
-      femur[pair][side] = joint(pre + "Femur" + suf, coxa[pair][side], p1);
-      tibia[pair][side] = joint(pre + "Tibia" + suf, femur[pair][side], p2);
-      cone(coxa[pair][side], p0, p1, 0.04, 0.035, 0.02);
-      cone(femur[pair][side], p1, p2, 0.033, 0.027, 0.015);
-      cone(tibia[pair][side], p2, p3, 0.025, 0.016, 0.012);
+      coxa[pair][side] = s.addJoint(pre + "Coxa" + suf, body, p0);
+      femur[pair][side] = s.addJoint(pre + "Femur" + suf, coxa[pair][side], p1);
+      tibia[pair][side] = s.addJoint(pre + "Tibia" + suf, femur[pair][side], p2);
+      s.addCone(coxa[pair][side], p0, p1, 0.04, 0.035, 0.02);
+      s.addCone(femur[pair][side], p1, p2, 0.033, 0.027, 0.015);
+      s.addCone(tibia[pair][side], p2, p3, 0.025, 0.016, 0.012);
     }
 
   s.gridStep = 0.0095;

@@ -4,17 +4,9 @@
 #include <cstdint>
 #include <numeric>
 
-namespace sm::builtin {
+#include "mesh/disjoint_sets.h"
 
-namespace {
-int findRoot(std::vector<int>& parent, int x) {
-  while (parent[x] != x) {
-    parent[x] = parent[parent[x]];
-    x = parent[x];
-  }
-  return x;
-}
-}  // namespace
+namespace sm::builtin {
 
 int keepLargestPiece(TriangleSoup& soup) {
   const int F = static_cast<int>(soup.triangles.size());
@@ -29,16 +21,13 @@ int keepLargestPiece(TriangleSoup& soup) {
       half.push_back({std::min(a, b) * V + std::max(a, b), t});
     }
   std::sort(half.begin(), half.end());
-  std::vector<int> parent(F);
-  std::iota(parent.begin(), parent.end(), 0);
+  DisjointSets sets(F);
   for (size_t i = 0; i + 1 < half.size(); ++i)
     if (half[i][0] == half[i + 1][0]) {
-      const int ra = findRoot(parent, static_cast<int>(half[i][1]));
-      const int rb = findRoot(parent, static_cast<int>(half[i + 1][1]));
-      if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+      sets.unite(static_cast<int>(half[i][1]), static_cast<int>(half[i + 1][1]));
     }
   std::vector<int> size(F, 0);
-  for (int t = 0; t < F; ++t) ++size[findRoot(parent, t)];
+  for (int t = 0; t < F; ++t) ++size[sets.find(t)];
   int best = 0;
   for (int t = 0; t < F; ++t)
     if (size[t] > size[best]) best = t;
@@ -46,7 +35,7 @@ int keepLargestPiece(TriangleSoup& soup) {
   std::vector<int> remap(soup.positions.size(), -1);
   TriangleSoup kept;
   for (int t = 0; t < F; ++t) {
-    if (findRoot(parent, t) != best) continue;
+    if (sets.find(t) != best) continue;
     std::array<int, 3> tri;
     for (int k = 0; k < 3; ++k) {
       int& r = remap[soup.triangles[t][k]];

@@ -17,37 +17,27 @@ using builtin::wave;
 Character makeQuadruped() {
   CreatureSpec s;
   s.name = "quadruped";
-  auto joint = [&](const std::string& name, int parent, const Vec3& p) {
-    s.joints.push_back({name, parent, p});
-    return static_cast<int>(s.joints.size()) - 1;
-  };
-  auto cone = [&](int j, const Vec3& a, const Vec3& b, double ra, double rb, double k) {
-    s.solids.push_back(Primitive::cone(a, b, ra, rb, j, k));
-  };
-  auto blob = [&](int j, const Vec3& c, const Vec3& r, double k) {
-    s.solids.push_back(Primitive::ellipsoid(c, r, j, k));
-  };
 
-  const int hips = joint("Hips", -1, Vec3(0, 0.70, -0.35));
-  const int spine1 = joint("Spine1", hips, Vec3(0, 0.72, -0.15));
-  const int spine2 = joint("Spine2", spine1, Vec3(0, 0.73, 0.05));
-  const int chest = joint("Chest", spine2, Vec3(0, 0.72, 0.22));
-  const int neck = joint("Neck", chest, Vec3(0, 0.80, 0.34));
-  const int head = joint("Head", neck, Vec3(0, 0.93, 0.45));
-  const int jaw = joint("Jaw", head, Vec3(0, 0.89, 0.49));
-  blob(hips, Vec3(0, 0.70, -0.33), Vec3(0.16, 0.16, 0.19), 0);
-  blob(spine1, Vec3(0, 0.71, -0.14), Vec3(0.16, 0.16, 0.16), 0.06);
-  blob(spine2, Vec3(0, 0.72, 0.05), Vec3(0.17, 0.175, 0.16), 0.06);
-  blob(chest, Vec3(0, 0.72, 0.21), Vec3(0.16, 0.19, 0.16), 0.06);
-  cone(neck, Vec3(0, 0.77, 0.30), Vec3(0, 0.91, 0.44), 0.10, 0.075, 0.05);
-  blob(head, Vec3(0, 0.95, 0.47), Vec3(0.09, 0.09, 0.105), 0.04);
-  cone(head, Vec3(0, 0.94, 0.52), Vec3(0, 0.92, 0.615), 0.055, 0.042, 0.04);  // snout
-  cone(jaw, Vec3(0, 0.89, 0.49), Vec3(0, 0.885, 0.60), 0.042, 0.032, 0.02);
+  const int hips = s.addJoint("Hips", -1, Vec3(0, 0.70, -0.35));
+  const int spine1 = s.addJoint("Spine1", hips, Vec3(0, 0.72, -0.15));
+  const int spine2 = s.addJoint("Spine2", spine1, Vec3(0, 0.73, 0.05));
+  const int chest = s.addJoint("Chest", spine2, Vec3(0, 0.72, 0.22));
+  const int neck = s.addJoint("Neck", chest, Vec3(0, 0.80, 0.34));
+  const int head = s.addJoint("Head", neck, Vec3(0, 0.93, 0.45));
+  const int jaw = s.addJoint("Jaw", head, Vec3(0, 0.89, 0.49));
+  s.addEllipsoid(hips, Vec3(0, 0.70, -0.33), Vec3(0.16, 0.16, 0.19), 0);
+  s.addEllipsoid(spine1, Vec3(0, 0.71, -0.14), Vec3(0.16, 0.16, 0.16), 0.06);
+  s.addEllipsoid(spine2, Vec3(0, 0.72, 0.05), Vec3(0.17, 0.175, 0.16), 0.06);
+  s.addEllipsoid(chest, Vec3(0, 0.72, 0.21), Vec3(0.16, 0.19, 0.16), 0.06);
+  s.addCone(neck, Vec3(0, 0.77, 0.30), Vec3(0, 0.91, 0.44), 0.10, 0.075, 0.05);
+  s.addEllipsoid(head, Vec3(0, 0.95, 0.47), Vec3(0.09, 0.09, 0.105), 0.04);
+  s.addCone(head, Vec3(0, 0.94, 0.52), Vec3(0, 0.92, 0.615), 0.055, 0.042, 0.04);  // snout
+  s.addCone(jaw, Vec3(0, 0.89, 0.49), Vec3(0, 0.885, 0.60), 0.042, 0.032, 0.02);
   for (int side = 0; side < 2; ++side) {
     const double sx = side == 0 ? 1.0 : -1.0;
     const std::string suf = side == 0 ? ".L" : ".R";
-    const int ear = joint("Ear" + suf, head, Vec3(sx * 0.05, 1.00, 0.44));
-    cone(ear, Vec3(sx * 0.05, 1.00, 0.44), Vec3(sx * 0.085, 1.08, 0.42), 0.035, 0.018, 0.02);
+    const int ear = s.addJoint("Ear" + suf, head, Vec3(sx * 0.05, 1.00, 0.44));
+    s.addCone(ear, Vec3(sx * 0.05, 1.00, 0.44), Vec3(sx * 0.085, 1.08, 0.42), 0.035, 0.018, 0.02);
   }
 
   // Legs, front (on the chest) and hind (on the hips): upper leg, lower leg, foot (paw).
@@ -62,12 +52,12 @@ Character makeQuadruped() {
       const Vec3 mid = end == 0 ? X(0.13, 0.36, 0.21) : X(0.13, 0.40, -0.27);
       const Vec3 low = end == 0 ? X(0.13, 0.08, 0.24) : X(0.13, 0.15, -0.39);
       const Vec3 paw = end == 0 ? X(0.13, 0.04, 0.30) : X(0.13, 0.04, -0.33);
-      upper[end][side] = joint(pre + "UpperLeg" + suf, end == 0 ? chest : hips, top);
-      lower[end][side] = joint(pre + "LowerLeg" + suf, upper[end][side], mid);
-      foot[end][side] = joint(pre + "Foot" + suf, lower[end][side], low);
-      cone(upper[end][side], top, mid, end == 0 ? 0.075 : 0.085, end == 0 ? 0.05 : 0.055, 0.05);
-      cone(lower[end][side], mid, low, end == 0 ? 0.045 : 0.05, end == 0 ? 0.036 : 0.034, 0.02);
-      cone(foot[end][side], low, paw, end == 0 ? 0.038 : 0.034, 0.042, 0.02);
+      upper[end][side] = s.addJoint(pre + "UpperLeg" + suf, end == 0 ? chest : hips, top);
+      lower[end][side] = s.addJoint(pre + "LowerLeg" + suf, upper[end][side], mid);
+      foot[end][side] = s.addJoint(pre + "Foot" + suf, lower[end][side], low);
+      s.addCone(upper[end][side], top, mid, end == 0 ? 0.075 : 0.085, end == 0 ? 0.05 : 0.055, 0.05);
+      s.addCone(lower[end][side], mid, low, end == 0 ? 0.045 : 0.05, end == 0 ? 0.036 : 0.034, 0.02);
+      s.addCone(foot[end][side], low, paw, end == 0 ? 0.038 : 0.034, 0.042, 0.02);
     }
 
   // Tail: four joints, down and back.
@@ -76,8 +66,8 @@ Character makeQuadruped() {
   const double tailR[5] = {0.05, 0.04, 0.032, 0.025, 0.018};
   int tail[4];
   for (int i = 0; i < 4; ++i) {
-    tail[i] = joint("Tail" + std::to_string(i + 1), i == 0 ? hips : tail[i - 1], tailPts[i]);
-    cone(tail[i], tailPts[i], tailPts[i + 1], tailR[i], tailR[i + 1], i == 0 ? 0.04 : 0.015);
+    tail[i] = s.addJoint("Tail" + std::to_string(i + 1), i == 0 ? hips : tail[i - 1], tailPts[i]);
+    s.addCone(tail[i], tailPts[i], tailPts[i + 1], tailR[i], tailR[i + 1], i == 0 ? 0.04 : 0.015);
   }
 
   s.gridStep = 0.014;

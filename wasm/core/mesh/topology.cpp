@@ -1,21 +1,13 @@
 #include "mesh/topology.h"
 
+#include "mesh/disjoint_sets.h"
+
 #include <algorithm>
 #include <cstdint>
 #include <numeric>
 
 namespace sm {
 namespace {
-
-struct DisjointSets {
-  std::vector<int> parent;
-  explicit DisjointSets(int n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  int find(int x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  void unite(int a, int b) { parent[find(a)] = find(b); }
-};
 
 // A directed edge of a triangle, keyed by its undirected vertex pair.
 struct HalfEdge {
