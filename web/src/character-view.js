@@ -40,7 +40,7 @@ export class CharacterView {
    * @param {object} summary  the core's summary of the same bytes
    * @param {object} options  {height: display height in scene units, x: where to stand}
    */
-  constructor(gltf, summary, { height = 1.8, x = 0 } = {}) {
+  constructor(gltf, summary, { height = 1.8, x = 0, footprint = Infinity } = {}) {
     this.summary = summary;
     this.root = new THREE.Group(); // what goes into the scene
     this.holder = new THREE.Group(); // scales and places the glTF scene
@@ -64,7 +64,7 @@ export class CharacterView {
       if (!this.jointByName.has(joint.name)) this.jointByName.set(joint.name, j);
     });
 
-    this.fit(gltf.scene, height, x);
+    this.fit(gltf.scene, height, x, footprint);
     this.buildOverlay(height);
 
     this.mixer = new THREE.AnimationMixer(gltf.scene);
@@ -75,14 +75,20 @@ export class CharacterView {
     this.updateOverlay();
   }
 
-  /** Scales the scene to `height`, stands it on y = 0, centred at (x, 0). */
-  fit(scene, height, x) {
+  /**
+   * Scales the scene to `height`, or less where its footprint would be wider than `footprint`
+   * (a wide, low creature must not reach into the other side's space), stands it on y = 0,
+   * centred at (x, 0).
+   */
+  fit(scene, height, x, footprint) {
     scene.updateMatrixWorld(true);
     scene.traverse((object) => object.isSkinnedMesh && object.skeleton.update()); // bind pose bounds
     const box = new THREE.Box3().setFromObject(scene, true);
     for (const joint of this.joints) box.expandByPoint(joint.getWorldPosition(new THREE.Vector3()));
     const size = box.getSize(new THREE.Vector3());
-    const scale = size.y > 1e-9 ? height / size.y : 1;
+    const widest = Math.max(size.x, size.z);
+    let scale = size.y > 1e-9 ? height / size.y : 1;
+    if (widest * scale > footprint) scale = footprint / widest;
     this.holder.scale.setScalar(scale);
     const centre = box.getCenter(new THREE.Vector3());
     this.holder.position.set(x - centre.x * scale, -box.min.y * scale, -centre.z * scale);

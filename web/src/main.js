@@ -5,7 +5,7 @@ import { Pairing } from './pairing.js';
 import { fetchSource, isLocal, readFile } from './sources.js';
 import { ErrorArea, PairsList, SidePanel, acceptDrops } from './ui.js';
 import { DEFAULT_SOURCES, readUrlState, writeUrlState } from './url-state.js';
-import { DISPLAY_HEIGHT, STAND_X, Viewer } from './viewer.js';
+import { DISPLAY_HEIGHT, STAND_WIDTH, STAND_X, Viewer } from './viewer.js';
 import { WorkerClient } from './worker-client.js';
 
 const NAME = 'main';
@@ -133,7 +133,7 @@ function load(side, getData) {
       let view;
       try {
         const gltf = await parseGltf(data.bytes, data.name);
-        view = new CharacterView(gltf, summary, { height: DISPLAY_HEIGHT, x: STAND_X[side] });
+        view = new CharacterView(gltf, summary, { height: DISPLAY_HEIGHT, x: STAND_X[side], footprint: STAND_WIDTH });
       } catch (err) {
         // The core now holds the new character but the page cannot show it: give it back the old.
         const old = sides[side];

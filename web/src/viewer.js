@@ -9,6 +9,8 @@ export const CLEAR_COLOUR = '#1d2430';
 export const DISPLAY_HEIGHT = 1.8;
 /** Where each side's character stands (scene x). */
 export const STAND_X = Object.freeze({ A: -1.25, B: 1.25 });
+/** The widest a character may stand (scene units), so that the two never overlap. */
+export const STAND_WIDTH = 2.1;
 
 /**
  * True when WebGL is drawn by a software rasterizer (SwiftShader, llvmpipe): multisampling then
