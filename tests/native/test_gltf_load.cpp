@@ -300,3 +300,34 @@ TEST(LoaderErrors, RandomBytesNeverCrash) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(LoaderCorpus, CorruptedRealFilesNeverCrash) {
+  // The same sweep over real files: JSON and binary chunks both get hit.
+  for (const char* name : {"fox.glb", "cesium_man.glb"}) {
+    const std::string path = smtest::corpusFile(name);
+    SM_REQUIRE_CORPUS(path);
+    std::ifstream in(path, std::ios::binary);
+    const std::vector<uint8_t> original(std::istreambuf_iterator<char>(in), {});
+    uint32_t state = 777;
+    int failures = 0;
+    for (int trial = 0; trial < 150; ++trial) {
+      std::vector<uint8_t> bytes = original;
+      for (int k = 0; k < 8; ++k) {
+        state = state * 1664525u + 1013904223u;
+        // Half of the hits land in the first 4 KiB (the JSON chunk), half anywhere.
+        const std::size_t span = (k % 2 == 0) ? std::min<std::size_t>(4096, bytes.size()) : bytes.size();
+        bytes[state % span] = static_cast<uint8_t>(state >> 24);
+      }
+      try {
+        sm::loadGltf(bytes, name);
+      } catch (const sm::InputError&) {
+        ++failures;
+      }
+    }
+    EXPECT_GT(failures, 0) << name << ": corruption was never noticed";
+  }
+}
+
+}  // namespace

@@ -113,12 +113,17 @@ std::vector<T> readAccessor(const tinygltf::Model& model, int index, const std::
   const std::string place = accessorPlace(index, what);
   const int components = accessorComponents(acc.type);
   if (components == 0) throw InputError(place + ": unknown accessor type " + std::to_string(acc.type));
-  if (acc.count > (std::size_t(1) << 28))
-    throw InputError(place + ": absurd count " + std::to_string(acc.count));
+  // An accessor backed by a bufferView is bounded by the file's bytes (checked by locate before
+  // anything is allocated); one without (all zeros, or sparse) only by this limit.
+  constexpr std::size_t kMaxUnbackedValues = std::size_t(1) << 26;
+  if (acc.bufferView < 0 && acc.count > kMaxUnbackedValues / components)
+    throw InputError(place + ": absurd size: " + std::to_string(acc.count) +
+                     " elements without a bufferView");
+  ElementBlock b;
+  if (acc.bufferView >= 0)
+    b = locate(model, acc.bufferView, acc.byteOffset, acc.count, acc.componentType, components, place);
   std::vector<T> out(acc.count * components, T(0));
   if (acc.bufferView >= 0) {
-    ElementBlock b = locate(model, acc.bufferView, acc.byteOffset, acc.count, acc.componentType,
-                            components, place);
     const int csize = componentSize(acc.componentType);
     for (std::size_t i = 0; i < acc.count; ++i)
       for (int c = 0; c < components; ++c)
