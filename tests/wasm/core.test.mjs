@@ -78,3 +78,51 @@ test('the shared corpus loads in WASM exactly as natively', { skip: !existsSync(
   }
   core.delete();
 });
+
+test('segmentation runs in WASM as natively, and hands out the refined mesh', () => {
+  const core = new Module.Core();
+  for (const id of ['biped', 'quadruped']) {
+    const file = path.join(builtins, `${id}.glb`);
+    assert.equal(load(core, 'A', file).answer.ok, true);
+    assert.equal(core.segmentMesh('A'), null, 'no segmentation before segment()');
+    const progress = [];
+    const answer = JSON.parse(core.segment('A', (stage, f) => progress.push([stage, f])));
+    assert.equal(answer.ok, true, answer.error);
+    const native = JSON.parse(execFileSync(cli, ['segment', file, '--json'], { encoding: 'utf8' }));
+    const seg = answer.segmentation;
+    assert.equal(seg.tree_valid, true);
+    // The same tree as natively. Triangle counts per segment may differ by a few percent: the
+    // WASM build's libm (acos, exp) is not glibc's, and cuts near a tie can fall one triangle
+    // strip apart; both results pass the invariants.
+    assert.deepEqual(seg.segments.map((s) => [s.joint, s.parent_joint]),
+      native.segments.map((s) => [s.joint, s.parent_joint]));
+    assert.equal(seg.segments.reduce((n, s) => n + s.triangles, 0), seg.triangles);
+    assert.ok(progress.length > 0 && progress.every(([s, f]) => typeof s === 'string' && f >= 0 && f <= 1));
+    const mesh = core.segmentMesh('A');
+    const V = mesh.positions.length / 3;
+    const T = mesh.indices.length / 3;
+    assert.equal(T, seg.triangles);
+    assert.equal(mesh.triangleSegment.length, T);
+    assert.equal(mesh.skinJoints.length, 4 * V);
+    assert.equal(mesh.skinWeights.length, 4 * V);
+    assert.ok(mesh.indices.every((i) => i < V));
+    assert.ok(mesh.triangleSegment.every((s) => s >= 0 && s < seg.segments.length));
+    for (let v = 0; v < V; v += 97) {
+      const w = mesh.skinWeights.slice(4 * v, 4 * v + 4).reduce((a, b) => a + b, 0);
+      assert.ok(Math.abs(w - 1) < 1e-5, `weights of vertex ${v} sum to ${w}`);
+    }
+  }
+  core.delete();
+});
+
+test('a character that cannot be segmented says why, and stays loaded', { skip: !existsSync(corpus) && `${corpus} is absent` }, () => {
+  const core = new Module.Core();
+  assert.equal(load(core, 'A', path.join(corpus, 'spider.glb')).answer.ok, true);
+  const answer = JSON.parse(core.segment('A', null));
+  assert.equal(answer.ok, false);
+  assert.match(answer.error, /15 separate pieces/);
+  assert.equal(core.segmentMesh('A'), null);
+  assert.equal(load(core, 'B', path.join(builtins, 'quadruped.glb')).answer.ok, true);
+  assert.equal(JSON.parse(core.suggestPairs()).ok, true, 'the spider is still loaded in A');
+  core.delete();
+});

@@ -13,6 +13,8 @@
 #include "io/gltf_load.h"
 #include "io/summary.h"
 #include "pairing/suggest_pairs.h"
+#include "segment/segment.h"
+#include "segment/segment_json.h"
 
 namespace {
 
@@ -44,16 +46,58 @@ class Core {
     return guarded([&] {
       std::optional<sm::Character>* target = slotOf(slot);
       const std::vector<uint8_t> data = emscripten::convertJSArrayToNumberVector<uint8_t>(bytes);
-      sm::ProgressFn report;
-      if (progress.typeOf().as<std::string>() == "function")
-        report = [&progress](std::string_view stage, double fraction) {
-          progress(std::string(stage), fraction);
-        };
-      sm::Character c = sm::loadGltf(data, name, {}, report);
+      sm::Character c = sm::loadGltf(data, name, {}, progressOf(progress));
       json summary = sm::summarize(c);
       *target = std::move(c);
+      segmentationOf(slot).reset();
       return json{{"ok", true}, {"summary", summary}}.dump();
     });
+  }
+
+  /// Segments the character in `slot` by its skinning weights (stage 1). Answers
+  /// {"ok": true, "segmentation": <spheremorph segment --json>} and keeps the result for
+  /// segmentMesh; a character that cannot be segmented gives {"ok": false, "error": ...}.
+  std::string segment(const std::string& slot, const emscripten::val& progress) {
+    return guarded([&] {
+      const sm::Character& c = loaded(slot);
+      sm::Segmentation seg = sm::segmentCharacter(c, {}, progressOf(progress));
+      json j = sm::segmentationToJson(seg, c.skeleton);
+      segmentationOf(slot) = std::move(seg);
+      return json{{"ok", true}, {"segmentation", j}}.dump();
+    });
+  }
+
+  /// The refined mesh of the last segmentation of `slot`, as fresh typed arrays (copies):
+  /// {positions: Float32Array(3V), indices: Uint32Array(3T), triangleSegment: Int32Array(T),
+  ///  skinJoints: Uint16Array(4V), skinWeights: Float32Array(4V)} (the 4 largest influences,
+  /// renormalized), or null if there is none.
+  emscripten::val segmentMesh(const std::string& slot) {
+    const std::optional<sm::Segmentation>& seg = segmentationOf(slot);
+    if (!seg) return emscripten::val::null();
+    const sm::Mesh& m = seg->mesh;
+    std::vector<float> positions;
+    positions.reserve(3 * m.positions.size());
+    for (const sm::Vec3& p : m.positions) positions.insert(positions.end(), {float(p.x()), float(p.y()), float(p.z())});
+    std::vector<uint32_t> indices;
+    indices.reserve(3 * m.triangles.size());
+    for (const auto& t : m.triangles) indices.insert(indices.end(), {uint32_t(t[0]), uint32_t(t[1]), uint32_t(t[2])});
+    std::vector<uint16_t> joints(4 * m.positions.size(), 0);
+    std::vector<float> weights(4 * m.positions.size(), 0.0f);
+    for (int v = 0; v < m.vertexCount(); ++v) {
+      float total = 0;
+      for (int k = 0; k < 4 && seg->skin.offsets[v] + k < seg->skin.offsets[v + 1]; ++k) {
+        joints[4 * v + k] = static_cast<uint16_t>(seg->skin.joints[seg->skin.offsets[v] + k]);
+        total += weights[4 * v + k] = seg->skin.weights[seg->skin.offsets[v] + k];
+      }
+      for (int k = 0; k < 4; ++k) weights[4 * v + k] /= total > 0 ? total : 1.0f;
+    }
+    emscripten::val out = emscripten::val::object();
+    out.set("positions", copyOut("Float32Array", positions));
+    out.set("indices", copyOut("Uint32Array", indices));
+    out.set("triangleSegment", copyOut("Int32Array", seg->triangleSegment));
+    out.set("skinJoints", copyOut("Uint16Array", joints));
+    out.set("skinWeights", copyOut("Float32Array", weights));
+    return out;
   }
 
   /// A suggested pairing between the characters in slots A and B.
@@ -82,12 +126,33 @@ class Core {
     if (slot == "B") return &b_;
     throw sm::InputError("unknown slot '" + slot + "' (expected A or B)");
   }
+  template <typename T>
+  static emscripten::val copyOut(const char* type, const std::vector<T>& data) {
+    // A view into WASM memory, copied at once into a JS-owned array (memory may grow later).
+    return emscripten::val::global(type).new_(
+        emscripten::typed_memory_view(data.size(), data.data())).template call<emscripten::val>("slice");
+  }
+  static sm::ProgressFn progressOf(const emscripten::val& progress) {
+    if (progress.typeOf().as<std::string>() != "function") return {};
+    return [progress](std::string_view stage, double fraction) { progress(std::string(stage), fraction); };
+  }
+  const sm::Character& loaded(const std::string& slot) {
+    const std::optional<sm::Character>* c = slotOf(slot);
+    if (!*c) throw sm::InputError("character " + slot + " is not loaded");
+    return **c;
+  }
+  std::optional<sm::Segmentation>& segmentationOf(const std::string& slot) {
+    if (slot == "A") return segA_;
+    if (slot == "B") return segB_;
+    throw sm::InputError("unknown slot '" + slot + "' (expected A or B)");
+  }
   void requireBoth() const {
     if (!a_) throw sm::InputError("character A is not loaded");
     if (!b_) throw sm::InputError("character B is not loaded");
   }
 
   std::optional<sm::Character> a_, b_;
+  std::optional<sm::Segmentation> segA_, segB_;
 };
 
 }  // namespace
@@ -97,5 +162,7 @@ EMSCRIPTEN_BINDINGS(spheremorph) {
       .constructor<>()
       .function("load", &Core::load)
       .function("suggestPairs", &Core::suggestPairs)
-      .function("checkPairs", &Core::checkPairs);
+      .function("checkPairs", &Core::checkPairs)
+      .function("segment", &Core::segment)
+      .function("segmentMesh", &Core::segmentMesh);
 }

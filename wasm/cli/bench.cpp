@@ -12,6 +12,7 @@
 #include "io/gltf_load.h"
 #include "io/gltf_save.h"
 #include "mesh/topology.h"
+#include "segment/segment.h"
 
 namespace smcli {
 namespace {
@@ -38,18 +39,19 @@ int bench(const std::vector<std::string>& args) {
   std::string stage = "all";
   std::vector<std::string> files;
   for (const std::string& a : args) {
-    if (a == "load" || a == "generate" || a == "all") stage = a;
+    if (a == "load" || a == "generate" || a == "segment" || a == "all") stage = a;
     else files.push_back(a);
   }
   constexpr int kRepeats = 3;
   std::printf("%-24s %-9s %9s %10s %14s\n", "input", "stage", "triangles", "seconds", "triangles/s");
   std::vector<std::pair<std::string, std::vector<uint8_t>>> inputs;
-  if (stage == "all" || stage == "generate") {
+  if (stage == "generate" || stage == "all" || (stage == "segment" && files.empty())) {
     for (const sm::BuiltinInfo& b : sm::builtinCharacters()) {
       sm::Character c;
       const double s = bestSeconds(kRepeats, [&] { c = b.make(); });
-      std::printf("%-24s %-9s %9d %10.4f %14.0f\n", ("builtin:" + b.id).c_str(), "generate",
-                  c.mesh.triangleCount(), s, c.mesh.triangleCount() / s);
+      if (stage != "segment")
+        std::printf("%-24s %-9s %9d %10.4f %14.0f\n", ("builtin:" + b.id).c_str(), "generate",
+                    c.mesh.triangleCount(), s, c.mesh.triangleCount() / s);
       if (files.empty()) inputs.emplace_back("builtin:" + b.id, sm::saveGlb(c));
     }
   }
@@ -63,13 +65,25 @@ int bench(const std::vector<std::string>& args) {
   }
   for (const std::string& f : files) inputs.emplace_back(std::filesystem::path(f).filename().string(), readBytes(f));
   for (const auto& [name, bytes] : inputs) {
-    int triangles = 0;
+    sm::Character c;
     const double s = bestSeconds(kRepeats, [&] {
-      sm::Character c = sm::loadGltf(bytes, name);
+      c = sm::loadGltf(bytes, name);
       sm::analyzeTopology(c.mesh.vertexCount(), c.mesh.triangles);
-      triangles = c.mesh.triangleCount();
     });
-    std::printf("%-24s %-9s %9d %10.4f %14.0f\n", name.c_str(), "load", triangles, s, triangles / s);
+    const int triangles = c.mesh.triangleCount();
+    if (stage == "all" || stage == "load")
+      std::printf("%-24s %-9s %9d %10.4f %14.0f\n", name.c_str(), "load", triangles, s, triangles / s);
+    if (stage == "all" || stage == "segment") {
+      try {
+        sm::requireSegmentableSurface(c);
+      } catch (const sm::InputError& e) {
+        std::printf("%-24s %-9s %9d %10s   (cannot be segmented: %s)\n", name.c_str(), "segment",
+                    triangles, "-", e.what());
+        continue;
+      }
+      const double t = bestSeconds(kRepeats, [&] { sm::segmentCharacter(c); });
+      std::printf("%-24s %-9s %9d %10.4f %14.0f\n", name.c_str(), "segment", triangles, t, triangles / t);
+    }
   }
   return 0;
 }

@@ -4,7 +4,12 @@
 //   spheremorph convert IN OUT.glb           round trip through the Character (GLB export)
 //   spheremorph suggest-pairs A B            a major-joint pairing {"pairs": [[a, b], ...]}
 //   spheremorph generate DIR                 writes the built-in characters DIR/<id>.glb
-//   spheremorph bench [STAGE] [FILE...]      timings (see bench.h)
+//   spheremorph segment FILE [--json] [--glb OUT.glb] [--field dominant|sum] [--crease λ]
+//                          [--smooth N] [--snap κ] [--keep-share s]
+//                                            stage 1: segments by skinning weights (JSON with
+//                                            --json; OUT.glb coloured by segment; options of
+//                                            sm::SegmentOptions)
+//   spheremorph bench [STAGE] [FILE...]      timings per stage (see bench.h)
 //
 // FILE may be a .glb/.gltf path or builtin:<id> (biped, quadruped, hexapod). Any failure prints
 // "error: <what, where>" on stderr and exits with status 2.
@@ -22,16 +27,32 @@
 #include "io/gltf_save.h"
 #include "io/summary.h"
 #include "pairing/suggest_pairs.h"
+#include "segment/segment.h"
+#include "segment/segment_json.h"
 
 namespace {
 
 constexpr const char* kUsage =
     "usage: spheremorph inspect FILE [--json] | convert IN OUT.glb | suggest-pairs A B | "
-    "generate DIR | bench [load|generate] [FILE...]";
+    "generate DIR | segment FILE [--json] [--glb OUT.glb] [--field dominant|sum] [--crease L] "
+    "[--smooth N] [--snap K] [--keep-share S] | bench [load|generate|segment] [FILE...]";
 
 struct UsageError : sm::InputError {
   using sm::InputError::InputError;
 };
+
+// The number after a command-line option, or a UsageError naming the option.
+double numberArgument(const std::string& option, const std::string& text) {
+  std::size_t used = 0;
+  double x = 0;
+  try {
+    x = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size()) throw UsageError(option + " needs a number, not '" + text + "'");
+  return x;
+}
 
 sm::Character loadArgument(const std::string& arg) {
   const std::string prefix = "builtin:";
@@ -95,6 +116,44 @@ int run(const std::vector<std::string>& args) {
       sm::saveGlbFile(b.make(), path);
       std::cout << path << "\n";
     }
+    return 0;
+  }
+  if (cmd == "segment") {
+    bool json = false;
+    std::string file, glb;
+    sm::SegmentOptions options;
+    for (std::size_t i = 1; i < args.size(); ++i) {
+      if (args[i] == "--json") json = true;
+      else if (args[i] == "--glb" && i + 1 < args.size()) glb = args[++i];
+      else if (args[i] == "--crease" && i + 1 < args.size()) options.smoothing.crease = numberArgument(args[i], args[i + 1]), ++i;
+      else if (args[i] == "--smooth" && i + 1 < args.size()) options.smoothing.iterations = static_cast<int>(numberArgument(args[i], args[i + 1])), ++i;
+      else if (args[i] == "--snap" && i + 1 < args.size()) options.smoothing.snap = numberArgument(args[i], args[i + 1]), ++i;
+      else if (args[i] == "--keep-share" && i + 1 < args.size()) options.keepShare = numberArgument(args[i], args[i + 1]), ++i;
+      else if (args[i] == "--field" && i + 1 < args.size()) {
+        const std::string f = args[++i];
+        if (f != "dominant" && f != "sum") throw UsageError("--field takes dominant or sum");
+        options.cutField = f == "sum" ? sm::SegmentOptions::CutField::SubtreeSum : sm::SegmentOptions::CutField::Dominant;
+      }
+      else if (file.empty() && args[i].rfind("--", 0) != 0) file = args[i];
+      else throw UsageError("segment takes one FILE, --json and --glb OUT.glb (" + std::string(kUsage) + ")");
+    }
+    if (file.empty()) throw UsageError("segment needs a FILE (" + std::string(kUsage) + ")");
+    const sm::Character character = loadArgument(file);
+    const sm::Segmentation seg = sm::segmentCharacter(character, options);
+    const nlohmann::json s = sm::segmentationToJson(seg, character.skeleton);
+    if (json) {
+      std::cout << s.dump() << "\n";
+    } else {
+      std::cout << character.name << ": " << seg.segments.size() << " segments, tree valid "
+                << (seg.treeValid ? "yes" : "no") << ", boundary balance " << seg.boundaryBalance
+                << " (naive " << seg.boundaryBalanceNaive << "), zigzag " << seg.zigzag << ", "
+                << seg.reparented.size() << " re-parentings, " << seg.seconds << " s\n";
+      for (const auto& g : s["segments"])
+        std::cout << "  " << g["joint"].get<std::string>() << " <- "
+                  << (g["parent_joint"].is_null() ? std::string("(root)") : g["parent_joint"].get<std::string>())
+                  << ": " << g["triangles"] << " triangles, " << g["type"].get<std::string>() << "\n";
+    }
+    if (!glb.empty()) sm::saveGlbFile(sm::segmentationPreview(character, seg), glb);
     return 0;
   }
   if (cmd == "bench") return smcli::bench({args.begin() + 1, args.end()});
