@@ -9,6 +9,7 @@ import { tmpdir } from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import validator from 'gltf-validator';
+import * as THREE from 'three';
 import { threeCounts } from './three-counts.mjs';
 
 const repo = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
@@ -36,6 +37,15 @@ async function checkRoundTrip(file) {
 
   const inspected = JSON.parse(execFileSync(cli, ['inspect', file, '--json'], { encoding: 'utf8' }));
   const seen = await threeCounts(output);
+  const original = await threeCounts(input);
+  // The surface is drawn where the input's is (same rest-pose box, to 1e-4 of its diagonal).
+  const tolerance = 1e-4 * original.box.getSize(new THREE.Vector3()).length();
+  for (const corner of ['min', 'max'])
+    assert.ok(seen.box[corner].distanceTo(original.box[corner]) <= tolerance,
+      `${name}: rest-pose surface moved: ${seen.box[corner].toArray()} vs ${original.box[corner].toArray()}`);
+  const exported = JSON.parse(execFileSync(cli, ['inspect', converted, '--json'], { encoding: 'utf8' }));
+  assert.deepEqual(exported.skeleton.map((j) => j.name), inspected.skeleton.map((j) => j.name),
+    `${name}: pairing names survive the round trip`);
   assert.equal(seen.vertices, inspected.vertices, `${name}: welded vertices in three.js`);
   assert.equal(seen.joints, inspected.joints, `${name}: joints in three.js`);
   assert.equal(seen.clips, inspected.clips.length, `${name}: clips in three.js`);

@@ -22,7 +22,17 @@ export async function threeCounts(bytes) {
     const v = new THREE.Vector3();
     for (let i = 0; i < pos.count; i++) points.push(v.fromBufferAttribute(pos, i).applyMatrix4(o.bindMatrix).toArray());
   });
-  return { vertices: weldCount(points, 1e-5), joints: bones.size, clips: gltf.animations.length };
+  // Where three.js draws the skinned surface at rest: the box of the skinned vertices in world space.
+  const box = new THREE.Box3();
+  const v = new THREE.Vector3();
+  gltf.scene.traverse((o) => {
+    if (!o.isSkinnedMesh) return;
+    o.skeleton.update();
+    const pos = o.geometry.getAttribute('position');
+    for (let i = 0; i < pos.count; i++) box.expandByPoint(o.localToWorld(o.getVertexPosition(i, v)));
+  });
+  return { vertices: weldCount(points, 1e-5), joints: bones.size, clips: gltf.animations.length, box,
+    jointNames: [...bones].map((b) => b.userData.name ?? b.name).sort() };
 }
 
 function weldCount(points, relativeTolerance) {

@@ -2,8 +2,9 @@
 //
 // The mesh is welded (one vertex per position); attributes that may differ across a seam (normal,
 // UV) live on triangle corners ("wedges"), the material on the triangle. Positions are in the
-// character's bind space: the world space of the source file's mesh node at load time, the space
-// in which the inverse bind matrices take a vertex to its joint (three.js' convention for glTF).
+// character's bind space: the space in which the inverse bind matrices take a vertex to its
+// joint, i.e. the skinned primitives' stored positions (glTF skinning ignores the mesh node's
+// own transform: a vertex is drawn at sum w * jointWorld * IBM * v, in three.js too).
 #pragma once
 
 #include <array>

@@ -296,8 +296,9 @@ class Loader {
         if (node.skin >= 0 && !skinned)
           character_.report.warnings.push_back(place +
                                                ": skinned node without JOINTS_0/WEIGHTS_0, kept rigid");
-        PrimitiveData data = readPrimitive(prim, place, skinned ? node.skin : -1,
-                                           skinned ? hierarchy_.world[n] : Mat4::Identity());
+        // Skinned positions stay as stored: glTF skins them as sum w * jointWorld * IBM * v,
+        // ignoring the mesh node's transform (so do three.js and the validator's viewers).
+        PrimitiveData data = readPrimitive(prim, place, skinned ? node.skin : -1, Mat4::Identity());
         triangleTotal += data.triangles.size();
         if (triangleTotal > options_.maxTriangles)
           throw InputError("absurd size: more than " + std::to_string(options_.maxTriangles) +

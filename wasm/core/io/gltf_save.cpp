@@ -258,9 +258,16 @@ std::vector<uint8_t> saveGlb(const Character& c, const SaveOptions& options) {
 
   // Kept nodes, same indices as Skeleton::nodes.
   const Skeleton& sk = c.skeleton;
-  for (const Node& n : sk.nodes) {
+  // An unnamed joint is paired as "#<source node index>"; writing that name keeps its pairing
+  // name through a round trip, where node indices change.
+  std::vector<std::string> names;
+  for (const Node& n : sk.nodes) names.push_back(n.name);
+  for (int j = 0; j < static_cast<int>(sk.joints.size()); ++j)
+    if (names[sk.joints[j].node].empty()) names[sk.joints[j].node] = sk.jointName(j);
+  for (std::size_t i = 0; i < sk.nodes.size(); ++i) {
+    const Node& n = sk.nodes[i];
     tinygltf::Node out;
-    out.name = n.name;
+    out.name = names[i];
     writeNodeTransform(n.rest, out);
     model.nodes.push_back(std::move(out));
   }
