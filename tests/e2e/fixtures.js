@@ -136,3 +136,47 @@ export function tinyGltf({ rootName, childName, clipName = 'Wave' }) {
   };
   return JSON.stringify(gltf);
 }
+
+/**
+ * Hues drawn in the right or left third of a real screenshot of the 3D view: the number of 15°
+ * hue buckets that hold at least `minPixels` saturated pixels, and the raw pixels for comparing.
+ */
+export async function hueCount(page, third = 'right', minPixels = 150) {
+  const png = await page.locator('#viewport canvas').screenshot();
+  return page.evaluate(
+    async ([base64, where, min]) => {
+      const blob = await (await fetch(`data:image/png;base64,${base64}`)).blob();
+      const bitmap = await createImageBitmap(blob);
+      const c = new OffscreenCanvas(bitmap.width, bitmap.height);
+      const g = c.getContext('2d');
+      g.drawImage(bitmap, 0, 0);
+      const x0 = where === 'right' ? Math.floor((2 * bitmap.width) / 3) : 0;
+      const w = Math.floor(bitmap.width / 3);
+      const { data } = g.getImageData(x0, 0, w, bitmap.height);
+      const buckets = new Array(24).fill(0);
+      let hash = 0;
+      for (let i = 0; i < data.length; i += 4) {
+        const r = data[i] / 255;
+        const gg = data[i + 1] / 255;
+        const b = data[i + 2] / 255;
+        hash = (hash * 31 + data[i] + 7 * data[i + 1] + 13 * data[i + 2]) >>> 0;
+        const max = Math.max(r, gg, b);
+        const min = Math.min(r, gg, b);
+        if (max - min < 0.25 || max < 0.25) continue; // grey, dark or the clear colour
+        const d = max - min;
+        let h = max === r ? ((gg - b) / d) % 6 : max === gg ? (b - r) / d + 2 : (r - gg) / d + 4;
+        h = (h * 60 + 360) % 360;
+        buckets[Math.floor(h / 15) % 24]++;
+      }
+      return { hues: buckets.filter((n) => n >= min).length, hash };
+    },
+    [png.toString('base64'), third, minPixels],
+  );
+}
+
+/** The directory of the shared character corpus, or null when it is absent. */
+export function corpusDir(fs, path) {
+  const repo = path.resolve(path.dirname(new URL(import.meta.url).pathname), '../..');
+  const dir = process.env.SPHEREMORPH_CHARACTERS || path.resolve(repo, '../shared/characters');
+  return fs.existsSync(path.join(dir, 'fox.glb')) ? dir : null;
+}

@@ -64,12 +64,15 @@ export class CharacterView {
       if (!this.jointByName.has(joint.name)) this.jointByName.set(joint.name, j);
     });
 
+    this.readSkin(gltf.scene);
     this.fit(gltf.scene, height, x, footprint);
     this.buildOverlay(height);
 
     this.mixer = new THREE.AnimationMixer(gltf.scene);
     this.clips = (summary.clips ?? []).map((clip) => buildClip(gltf, clip));
     this.action = null;
+    this.segments = null; // a SegmentOverlay, once the core has segmented the character
+    this.showingSegments = false;
     this.colours = new Map();
     this.selected = -1;
     this.updateOverlay();
@@ -93,6 +96,67 @@ export class CharacterView {
     const centre = box.getCenter(new THREE.Vector3());
     this.holder.position.set(x - centre.x * scale, -box.min.y * scale, -centre.z * scale);
     this.root.updateMatrixWorld(true);
+  }
+
+  /**
+   * Reads how the file's skinned meshes are bound: each joint's inverse bind matrix (three.js'
+   * skeleton.boneInverses of the same bone object).
+   */
+  readSkin(scene) {
+    scene.updateMatrixWorld(true);
+    const sceneInverse = scene.matrixWorld.clone().invert();
+    const inverses = new Map();
+    this.meshes = [];
+    scene.traverse((object) => {
+      if (object.isMesh) this.meshes.push(object);
+      if (!object.isSkinnedMesh) return;
+      object.skeleton.bones.forEach((bone, i) => {
+        if (!inverses.has(bone) && object.skeleton.boneInverses[i]) inverses.set(bone, object.skeleton.boneInverses[i]);
+      });
+    });
+    // A joint that no skin uses: its rest pose is its bind pose.
+    this.boneInverses = this.joints.map(
+      (bone) => inverses.get(bone)?.clone() ?? sceneInverse.clone().multiply(bone.matrixWorld).invert(),
+    );
+  }
+
+  /** What a skinned overlay needs to follow this character: {joints, boneInverses}. */
+  skinBinding() {
+    return { joints: this.joints, boneInverses: this.boneInverses };
+  }
+
+  /** Puts the segment overlay on (a SegmentOverlay, or null to remove it). */
+  setSegments(overlay) {
+    this.segments?.dispose();
+    this.segments = overlay;
+    if (overlay) this.holder.add(overlay.mesh);
+    this.showSegments(this.showingSegments);
+  }
+
+  /** Shows the segment overlay instead of the textured mesh (when there is an overlay). */
+  showSegments(on) {
+    this.showingSegments = on;
+    const overlay = Boolean(on && this.segments);
+    for (const mesh of this.meshes) mesh.visible = !overlay;
+    if (this.segments) this.segments.mesh.visible = overlay;
+  }
+
+  /**
+   * World bounding boxes, vertex-exact in the current pose, of the segment overlay and of the
+   * textured meshes: {overlay: [min, max], textured: [min, max]} (null without an overlay).
+   */
+  segmentBounds() {
+    if (!this.segments) return null;
+    const boxOf = (meshes) => {
+      const box = new THREE.Box3();
+      for (const mesh of meshes) {
+        mesh.updateMatrixWorld(true);
+        mesh.skeleton?.update();
+        box.expandByObject(mesh, true);
+      }
+      return [box.min.toArray(), box.max.toArray()];
+    };
+    return { overlay: boxOf([this.segments.mesh]), textured: boxOf(this.meshes) };
   }
 
   buildOverlay(height) {
@@ -180,6 +244,8 @@ export class CharacterView {
   }
 
   dispose() {
+    this.segments?.dispose();
+    this.segments = null;
     this.mixer.stopAllAction();
     this.root.removeFromParent();
     this.root.traverse((object) => {

@@ -49,6 +49,21 @@ export class JointTree {
     this.list.replaceChildren(fragment);
   }
 
+  /**
+   * Marks joints that cannot be paired (still listed, look disabled): reasons is a Map(joint ->
+   * text), shown as the entry's tooltip; an empty map enables all.
+   */
+  setUnpairable(reasons) {
+    this.items.forEach((item, j) => {
+      if (!item) return;
+      const reason = reasons.get(j);
+      item.classList.toggle('no-segment', Boolean(reason));
+      if (reason) item.setAttribute('aria-disabled', 'true');
+      else item.removeAttribute('aria-disabled');
+      item.title = reason || item.querySelector('.joint-name').textContent;
+    });
+  }
+
   /** colours: Map(joint -> CSS colour) of paired joints; selected: joint index or -1. */
   setMarks(colours, selected) {
     this.items.forEach((item, j) => {

@@ -2,6 +2,8 @@
 // between them. This module wires the others together and owns the page's state.
 import { CharacterView, parseGltf } from './character-view.js';
 import { Pairing } from './pairing.js';
+import { SegmentOverlay } from './segment-overlay.js';
+import { readSegmentation } from './segmentation.js';
 import { fetchSource, isLocal, readFile } from './sources.js';
 import { ErrorArea, PairsList, SidePanel, acceptDrops } from './ui.js';
 import { DEFAULT_SOURCES, readUrlState, writeUrlState } from './url-state.js';
@@ -26,16 +28,29 @@ function reportAll(problems, limit = 3) {
 const sides = Object.fromEntries(
   SIDES.map((side) => [
     side,
-    { source: null, name: null, summary: null, view: null, bytes: null, clip: -1, selected: -1, queue: Promise.resolve() },
+    {
+      source: null, name: null, summary: null, view: null, bytes: null, clip: -1, selected: -1, queue: Promise.resolve(),
+      // The segmentation: state 'none'|'pending'|'ready'|'failed'; info from readSegmentation;
+      // pinned: the segment clicked in the segment tree; previewed: the one hovered there.
+      seg: { state: 'none', info: null, reason: '', pinned: -1, previewed: -1, hovered: -1 },
+    },
   ]),
 );
 const pairing = new Pairing();
 let pendingLoads = 0;
 let restoring = true;
 let coreReady = false;
+let segmentsShown = false;
 
 const jointName = (side, j) => sides[side].summary.skeleton[j].name;
 const hasJoint = (side) => (name) => Boolean(sides[side].view?.jointByName.has(name));
+/** Why joint `name` of a side cannot be paired ('' when it can): it owns no segment. */
+function unpairable(side, name) {
+  const { seg } = sides[side];
+  return seg.state === 'ready' && !seg.info.owner.has(name) ? seg.info.reasonFor(name) : '';
+}
+/** Joints that exist and may be paired (the root pair is exempt, see filterPairs). */
+const pairable = (side) => (name) => hasJoint(side)(name) && !unpairable(side, name);
 const bothLoaded = () => SIDES.every((side) => sides[side].summary);
 
 // ---- parts of the page -------------------------------------------------------------------
@@ -56,6 +71,7 @@ try {
   viewer = new Viewer($('#viewport'), {
     onPick: (side, joint) => select(side, joint),
     onPickNothing: () => clearSelection(),
+    onHoverSegment: (hit) => hoverSegment(hit),
   });
 } catch (err) {
   report(err);
@@ -69,6 +85,15 @@ const panels = Object.fromEntries(
       onFile: (file) => load(side, () => readFile(file)),
       onClip: (i) => setClip(side, i),
       onSelectJoint: (joint) => select(side, joint),
+      onHoverSegment: (i) => {
+        sides[side].seg.previewed = i;
+        showHighlight(side);
+      },
+      onClickSegment: (i) => {
+        const { seg } = sides[side];
+        seg.pinned = seg.pinned === i ? -1 : i;
+        showHighlight(side);
+      },
     }),
   ]),
 );
@@ -103,6 +128,17 @@ function setPlaying(playing) {
 playToggle.addEventListener('click', () => setPlaying(playToggle.getAttribute('aria-pressed') !== 'true'));
 // Clips play from the start, unless the person asked their system for reduced motion.
 setPlaying(!window.matchMedia('(prefers-reduced-motion: reduce)').matches);
+
+const segmentsToggle = $('#segments-toggle');
+segmentsToggle.addEventListener('click', () => {
+  segmentsShown = !segmentsShown;
+  segmentsToggle.setAttribute('aria-pressed', String(segmentsShown));
+  for (const side of SIDES) showHighlight(side);
+  if (!segmentsShown) hoverSegment(null);
+});
+
+const notice = $('#pair-notice');
+const segmentLabel = $('#segment-label');
 
 const suggestButton = $('#suggest-pairs');
 suggestButton.addEventListener('click', suggestPairs);
@@ -141,6 +177,7 @@ function load(side, getData) {
         throw err;
       }
       commit(side, data, summary, view);
+      await segment(side); // never fails: a character without segments is still loaded
       return true;
     } catch (err) {
       const message = err instanceof Error ? err.message : String(err);
@@ -178,6 +215,121 @@ function commit(side, data, summary, view) {
   }
 }
 
+// ---- segments ----------------------------------------------------------------------------
+
+/**
+ * Asks the core to segment a side's (just committed) character and puts the overlay on it. A
+ * segmentation that fails leaves the character as it is and says why on the side.
+ */
+async function segment(side) {
+  const s = sides[side];
+  const { view } = s;
+  const panel = panels[side];
+  s.seg = { state: 'pending', info: null, reason: '', pinned: -1, previewed: -1, hovered: -1 };
+  panel.setSegments('pending');
+  applySegmentRule(side);
+  let next;
+  try {
+    const { segmentation, mesh } = await client.segment(side, (stage, f) => panel.showProgress(`segmenting: ${stage}`, f));
+    const info = readSegmentation(segmentation);
+    if (s.view !== view) return; // replaced meanwhile: that load segments its own character
+    view.setSegments(new SegmentOverlay(mesh, info.segments.length, view.skinBinding()));
+    next = { ...s.seg, state: 'ready', info };
+    panel.setSegments('ready', { segments: info.segments });
+  } catch (err) {
+    if (s.view !== view) return;
+    const reason = (err instanceof Error ? err.message : String(err)).replace(/^worker: /, '');
+    next = { ...s.seg, state: 'failed', reason };
+    panel.setSegments('failed', { reason });
+  }
+  s.seg = next;
+  applySegmentRule(side);
+  showHighlight(side);
+  refresh();
+}
+
+/**
+ * Only joints that own a segment can be paired: marks the others in the joint tree and drops the
+ * pairs that use them (with a message). The root pair stays.
+ */
+function applySegmentRule(side) {
+  const s = sides[side];
+  if (!s.summary) return;
+  const reasons = new Map();
+  s.summary.skeleton.forEach((joint, j) => {
+    const reason = unpairable(side, joint.name);
+    if (reason) reasons.set(j, reason);
+  });
+  panels[side].tree.setUnpairable(reasons);
+  if (s.selected >= 0 && reasons.has(s.selected)) s.selected = -1;
+  if (!bothLoaded()) return;
+  const dropped = pairing.list().filter((p) => !p.root && (unpairable('A', p.a) || unpairable('B', p.b)));
+  if (!dropped.length) return;
+  reportAll(dropped.map((p) => `${NAME}: pair ("${p.a}", "${p.b}") was dropped: ${unpairable('A', p.a) || unpairable('B', p.b)}`));
+  pairing.retain(pairable('A'), pairable('B'));
+}
+
+/**
+ * Drops the pairs of a text-form pairing that name joints owning no segment (the root pair is
+ * exempt). Returns {json, problems}; malformed pairs are left for Pairing.replaceFrom to report.
+ */
+function filterPairs(json) {
+  if (!json || !Array.isArray(json.pairs)) return { json, problems: [] };
+  const problems = [];
+  const root = pairing.root;
+  const pairs = json.pairs.filter((pair, i) => {
+    if (!Array.isArray(pair) || typeof pair[0] !== 'string' || typeof pair[1] !== 'string') return true;
+    if (root && pair[0] === root[0] && pair[1] === root[1]) return true;
+    const reason = unpairable('A', pair[0]) || unpairable('B', pair[1]);
+    if (reason) problems.push(`${NAME}: pair ${i} ("${pair[0]}", "${pair[1]}") was dropped: ${reason}`);
+    return !reason;
+  });
+  return { json: { ...json, pairs }, problems };
+}
+
+/** Replaces the pairs with a text-form pairing, reporting what was dropped and why. */
+function replacePairs(json) {
+  const filtered = filterPairs(json);
+  reportAll([...filtered.problems, ...pairing.replaceFrom(filtered.json, hasJoint('A'), hasJoint('B'))]);
+}
+
+/**
+ * Shows a side's overlay when segments are on or a segment is highlighted from the tree, with the
+ * highlighted segment (previewed, else pinned) bright and the others dimmed.
+ */
+function showHighlight(side) {
+  const { view, seg } = sides[side];
+  if (!view) return;
+  const highlighted = seg.state === 'ready' ? (seg.previewed >= 0 ? seg.previewed : seg.pinned) : -1;
+  view.segments?.highlight(highlighted);
+  view.showSegments(segmentsShown || highlighted >= 0);
+  panels[side].segmentTree.setHighlighted(highlighted, seg.hovered);
+  viewer?.redraw();
+}
+
+/** The segment under the pointer in the view (or null): a label names its joint. */
+function hoverSegment(hit) {
+  for (const side of SIDES) {
+    const { seg } = sides[side];
+    const hovered = hit && hit.side === side ? hit.segment : -1;
+    if (seg.hovered !== hovered) {
+      seg.hovered = hovered;
+      if (seg.state === 'ready') panels[side].segmentTree.setHighlighted(seg.previewed >= 0 ? seg.previewed : seg.pinned, hovered);
+    }
+  }
+  const segment = hit && sides[hit.side].seg.info?.segments[hit.segment];
+  if (!segment) {
+    segmentLabel.hidden = true;
+    return;
+  }
+  const rect = viewport.getBoundingClientRect();
+  segmentLabel.textContent = segment.joint;
+  segmentLabel.dataset.side = hit.side;
+  segmentLabel.style.left = `${hit.x - rect.left}px`;
+  segmentLabel.style.top = `${hit.y - rect.top}px`;
+  segmentLabel.hidden = false;
+}
+
 function setClip(side, i) {
   const s = sides[side];
   if (!s.view) return;
@@ -191,6 +343,12 @@ function setClip(side, i) {
 function select(side, joint) {
   const s = sides[side];
   if (!s.summary) return;
+  const reason = unpairable(side, jointName(side, joint));
+  if (reason) {
+    notice.textContent = reason; // not selected: only joints that own a segment can be paired
+    return;
+  }
+  notice.textContent = '';
   s.selected = s.selected === joint ? -1 : joint;
   if (sides.A.selected >= 0 && sides.B.selected >= 0) {
     try {
@@ -215,7 +373,7 @@ async function suggestPairs() {
   suggestButton.disabled = true;
   try {
     const suggestion = await client.suggestPairs();
-    reportAll(pairing.replaceFrom(suggestion, hasJoint('A'), hasJoint('B')));
+    replacePairs(suggestion);
   } catch (err) {
     report(err);
   } finally {
@@ -265,7 +423,7 @@ async function restore(initial) {
     }),
   );
   if (wanted.pairs && bothLoaded()) {
-    reportAll(pairing.replaceFrom(wanted.pairs, hasJoint('A'), hasJoint('B')));
+    replacePairs(wanted.pairs);
     client.checkPairs(pairing.toJSON()).catch(report);
   }
   restoring = false;
@@ -286,15 +444,49 @@ window.__spheremorph = {
       clips: s.summary ? s.summary.clips.map((c) => c.name) : [],
       clip: s.clip,
       selected: s.selected >= 0 ? s.summary.skeleton[s.selected].name : null,
+      segments: {
+        state: s.seg.state,
+        reason: s.seg.reason,
+        joints: s.seg.info ? s.seg.info.segments.map((x) => x.joint) : [],
+        highlighted: s.view?.segments?.highlighted ?? -1,
+        shown: Boolean(s.view?.segments?.mesh.visible),
+      },
     });
     return {
       coreReady,
       idle: pendingLoads === 0 && !restoring,
+      notice: notice.textContent,
       A: side(sides.A),
       B: side(sides.B),
       pairs: pairing.toJSON().pairs,
       errors: [...document.querySelectorAll('#errors .error span')].map((e) => e.textContent),
     };
+  },
+  /**
+   * Points of a side's shown segment overlay to hover, in page coordinates, where the view's
+   * raycast finds that very segment: [{segment, joint, x, y}] (at most one per segment).
+   */
+  segmentScreenPoints(side) {
+    const { view, seg } = sides[side];
+    if (!viewer || !view?.segments || seg.state !== 'ready') return [];
+    const out = [];
+    seg.info.segments.forEach((segment, i) => {
+      const screen = viewer.project(view.segments.pointsOf(i));
+      const found = screen.find((p) => {
+        if (!p.visible) return false;
+        const hit = viewer.segmentAt(p.x, p.y);
+        return hit && hit.side === side && hit.segment === i;
+      });
+      if (found) out.push({ segment: i, joint: segment.joint, x: found.x, y: found.y });
+    });
+    return out;
+  },
+  /**
+   * How well a side's overlay sits on its textured mesh in the current pose: the world bounding
+   * boxes of both (posed, vertex-exact), {overlay: [min, max], textured: [min, max]}.
+   */
+  overlayBounds(side) {
+    return sides[side].view?.segmentBounds() ?? null;
   },
   /** Where to click each bone of a side, in page coordinates; `unambiguous` if a click there picks it. */
   bonesScreenPositions(side) {

@@ -1,6 +1,7 @@
 // The page's controls: per-side panels (source, clip, progress, summary, joint tree), the pairs
 // list, the error area and drag and drop. Text from files is only ever set with textContent.
 import { JointTree } from './joint-tree.js';
+import { SegmentTree } from './segment-tree.js';
 import { BUILTINS, describeSource } from './sources.js';
 
 /** The error area: messages stay until dismissed (the newest few are kept). */
@@ -34,9 +35,10 @@ export class ErrorArea {
 export class SidePanel {
   /**
    * @param {HTMLElement} root  the side's <section>
-   * @param {object} handlers {onBuiltin(id), onFile(File), onClip(index), onSelectJoint(joint)}
+   * @param {object} handlers {onBuiltin(id), onFile(File), onClip(index), onSelectJoint(joint),
+   *                          onHoverSegment(segment or -1), onClickSegment(segment)}
    */
-  constructor(root, { onBuiltin, onFile, onClip, onSelectJoint }) {
+  constructor(root, { onBuiltin, onFile, onClip, onSelectJoint, onHoverSegment, onClickSegment }) {
     this.root = root;
     const $ = (selector) => root.querySelector(selector);
     this.builtin = $('.builtin-select');
@@ -48,6 +50,11 @@ export class SidePanel {
     this.progressBar = $('.progress progress');
     this.summary = $('.summary');
     this.tree = new JointTree($('.joint-tree'), onSelectJoint);
+    this.segmentTree = new SegmentTree($('.segment-tree'), { onHover: onHoverSegment, onClick: onClickSegment });
+    this.segmentStatus = $('.segment-status');
+    this.tabs = [...root.querySelectorAll('.tab')];
+    this.lists = { joints: $('.joint-tree'), segments: $('.segment-tree') };
+    for (const tab of this.tabs) tab.addEventListener('click', () => this.showTab(tab.dataset.tab));
 
     const none = new Option('(choose)', '');
     none.disabled = true;
@@ -84,6 +91,34 @@ export class SidePanel {
 
   hideProgress() {
     this.progress.hidden = true;
+  }
+
+  /** Shows the list of a tab: 'joints' or 'segments'. */
+  showTab(name) {
+    for (const tab of this.tabs) tab.setAttribute('aria-selected', String(tab.dataset.tab === name));
+    for (const [key, list] of Object.entries(this.lists)) list.hidden = key !== name;
+  }
+
+  /**
+   * The side's segmentation: state 'pending' (with a progress text), 'ready' (segments: the list)
+   * or 'failed' (reason). The Segments tab lists the segments when there are some.
+   */
+  setSegments(state, { segments = [], reason = '' } = {}) {
+    this.segmentStatus.dataset.state = state;
+    const tab = this.tabs.find((t) => t.dataset.tab === 'segments');
+    if (state === 'ready') {
+      this.segmentStatus.textContent = `${segments.length} segments; only joints that own one can be paired`;
+      this.segmentTree.setSegments(segments);
+      tab.textContent = `Segments (${segments.length})`;
+      tab.disabled = false;
+      return;
+    }
+    this.segmentTree.clear();
+    tab.textContent = 'Segments';
+    tab.disabled = true;
+    if (tab.getAttribute('aria-selected') === 'true') this.showTab('joints');
+    this.segmentStatus.textContent =
+      state === 'failed' ? `segments unavailable: ${reason}. Pairing on this side is not restricted.` : 'segments: computing…';
   }
 
   setSummary(s) {

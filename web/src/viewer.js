@@ -28,12 +28,15 @@ function softwareRendered() {
 export class Viewer {
   /**
    * @param {HTMLElement} container
-   * @param {object} options {onPick(side, joint), onPickNothing()}
+   * @param {object} options {onPick(side, joint), onPickNothing(), onHoverSegment(hit or null)}
+   *                         (hit: {side, segment, x, y} of a shown segment overlay under the pointer)
    */
-  constructor(container, { onPick = () => {}, onPickNothing = () => {} } = {}) {
+  constructor(container, { onPick = () => {}, onPickNothing = () => {}, onHoverSegment = () => {} } = {}) {
     this.container = container;
     this.onPick = onPick;
     this.onPickNothing = onPickNothing;
+    this.onHoverSegment = onHoverSegment;
+    this.raycaster = new THREE.Raycaster();
     try {
       this.renderer = new THREE.WebGLRenderer({ antialias: !softwareRendered() });
     } catch (err) {
@@ -66,6 +69,7 @@ export class Viewer {
     this.resizeObserver.observe(container);
     this.resize();
     this.listenForClicks();
+    this.listenForHover();
     this.renderer.setAnimationLoop((timestamp) => this.frame(timestamp));
   }
 
@@ -135,6 +139,47 @@ export class Viewer {
       for (const hit of bonesNear(screen, view.parents, x, y)) hits.push({ side, ...hit });
     }
     return hits.sort((a, b) => a.distance - b.distance);
+  }
+
+  /** The shown segment under a client point, nearest first: {side, segment, x, y} or null. */
+  segmentAt(x, y) {
+    const rect = this.renderer.domElement.getBoundingClientRect();
+    const ndc = new THREE.Vector2(((x - rect.left) / rect.width) * 2 - 1, 1 - ((y - rect.top) / rect.height) * 2);
+    this.camera.updateMatrixWorld();
+    this.raycaster.setFromCamera(ndc, this.camera);
+    let best = null;
+    for (const side of ['A', 'B']) {
+      const hit = this.views[side]?.segments?.segmentAt(this.raycaster);
+      if (hit && (!best || hit.distance < best.distance)) best = { side, segment: hit.segment, distance: hit.distance };
+    }
+    return best && { side: best.side, segment: best.segment, x, y };
+  }
+
+  /** Screen (client) positions of world points: [{x, y, visible}]. */
+  project(points) {
+    this.camera.updateMatrixWorld();
+    return projectPoints(points, this.camera, this.renderer.domElement.getBoundingClientRect());
+  }
+
+  listenForHover() {
+    const canvas = this.renderer.domElement;
+    let at = null;
+    let scheduled = false;
+    const look = () => {
+      scheduled = false;
+      if (at) this.onHoverSegment(this.segmentAt(at.x, at.y));
+    };
+    canvas.addEventListener('pointermove', (event) => {
+      at = { x: event.clientX, y: event.clientY };
+      if (!scheduled) {
+        scheduled = true;
+        requestAnimationFrame(look); // one raycast per frame at most
+      }
+    });
+    canvas.addEventListener('pointerleave', () => {
+      at = null;
+      this.onHoverSegment(null);
+    });
   }
 
   listenForClicks() {

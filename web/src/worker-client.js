@@ -70,6 +70,14 @@ export class WorkerClient {
     return this.request((id) => Request.load(id, slot, name, bytes), onProgress, [bytes]);
   }
 
+  /**
+   * Segments the character in slot 'A' or 'B'; resolves with {segmentation, mesh} (mesh: typed
+   * arrays positions, indices, triangleSegment, skinJoints, skinWeights), rejects with the reason.
+   */
+  segment(slot, onProgress) {
+    return this.request((id) => Request.segment(id, slot), onProgress);
+  }
+
   /** Resolves with {pairs: [[a, b], ...]} proposed by the core. */
   suggestPairs() {
     return this.request((id) => Request.suggestPairs(id));

@@ -4,11 +4,14 @@
 //   {type: 'load', id, slot: 'A'|'B', name: string, bytes: ArrayBuffer}   (bytes are transferred)
 //   {type: 'suggest-pairs', id}                                           (needs both slots loaded)
 //   {type: 'check-pairs', id, pairing: {pairs: [[jointOfA, jointOfB], ...]}}
+//   {type: 'segment', id, slot: 'A'|'B'}                                  (segments the loaded character)
 // worker -> page
 //   {type: 'ready'}                                   the core is instantiated; requests may flow
 //   {type: 'progress', id, stage: string, fraction}   fraction in [0, 1]
 //   {type: 'result', id, result}                      load: the summary; suggest-pairs: the
-//                                                     pairing; check-pairs: {ok: true}
+//                                                     pairing; check-pairs: {ok: true};
+//                                                     segment: {segmentation, mesh} (mesh: the
+//                                                     refined mesh's typed arrays, transferred)
 //   {type: 'error', id, message}                      the request failed (id null: the core did
 //                                                     not start); the slot keeps what it had
 // Requests are answered in the order they were sent. `id` is a positive integer chosen by the page.
@@ -19,6 +22,7 @@ export const Request = Object.freeze({
   load: (id, slot, name, bytes) => ({ type: 'load', id, slot, name, bytes }),
   suggestPairs: (id) => ({ type: 'suggest-pairs', id }),
   checkPairs: (id, pairing) => ({ type: 'check-pairs', id, pairing }),
+  segment: (id, slot) => ({ type: 'segment', id, slot }),
 });
 
 export const Reply = Object.freeze({
@@ -42,6 +46,9 @@ export function requestProblem(msg) {
       return '';
     case 'check-pairs':
       if (!msg.pairing || !Array.isArray(msg.pairing.pairs)) return 'check-pairs: pairing needs a pairs array';
+      return '';
+    case 'segment':
+      if (!SLOTS.includes(msg.slot)) return `segment: slot must be 'A' or 'B', not ${String(msg.slot)}`;
       return '';
     default:
       return `unknown request type ${String(msg.type)}`;

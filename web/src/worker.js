@@ -1,6 +1,7 @@
 // The core worker: runs the C++ core (WASM, Embind) off the page's thread.
 // It parses characters with the same loader as the command line and answers with summaries and
-// pairings; see worker-protocol.js for the messages.
+// pairings, and with segmentations (JSON plus the refined mesh's typed arrays, transferred);
+// see worker-protocol.js for the messages.
 import createSphereMorph from '../generated/spheremorph.mjs';
 import wasmUrl from '../generated/spheremorph.wasm?url';
 import { Reply, requestProblem } from './worker-protocol.js';
@@ -20,26 +21,41 @@ function unwrap(text, field) {
   return field ? answer[field] : { ok: true };
 }
 
+/** A progress callback for the core that posts throttled progress messages of request `id`. */
+function progressOf(id) {
+  let last = -1;
+  return (stage, fraction) => {
+    // Throttle: one message per 2% per stage is plenty for a progress bar.
+    const f = Math.max(0, Math.min(1, Number(fraction) || 0));
+    if (f === 1 || f - last >= 0.02 || f < last) {
+      last = f;
+      self.postMessage(Reply.progress(id, String(stage), f));
+    }
+  };
+}
+
+const MESH_ARRAYS = ['positions', 'indices', 'triangleSegment', 'skinJoints', 'skinWeights'];
+
+/** Answers a request: {result, transfer} (the buffers to transfer with the result). */
 function handle(msg) {
   const problem = requestProblem(msg);
   if (problem) throw new Error(problem);
   switch (msg.type) {
-    case 'load': {
-      let last = -1;
-      const progress = (stage, fraction) => {
-        // Throttle: one message per 2% per stage is plenty for a progress bar.
-        const f = Math.max(0, Math.min(1, Number(fraction) || 0));
-        if (f === 1 || f - last >= 0.02 || f < last) {
-          last = f;
-          self.postMessage(Reply.progress(msg.id, String(stage), f));
-        }
-      };
-      return unwrap(core.load(msg.slot, new Uint8Array(msg.bytes), msg.name, progress), 'summary');
+    case 'load':
+      return { result: unwrap(core.load(msg.slot, new Uint8Array(msg.bytes), msg.name, progressOf(msg.id)), 'summary') };
+    case 'segment': {
+      const segmentation = unwrap(core.segment(msg.slot, progressOf(msg.id)), 'segmentation');
+      const mesh = core.segmentMesh(msg.slot);
+      if (!mesh) throw new Error('the core segmented the character but kept no mesh');
+      const missing = MESH_ARRAYS.filter((key) => !ArrayBuffer.isView(mesh[key]));
+      if (missing.length) throw new Error(`the core's segment mesh lacks ${missing.join(', ')}`);
+      const out = Object.fromEntries(MESH_ARRAYS.map((key) => [key, mesh[key]]));
+      return { result: { segmentation, mesh: out }, transfer: MESH_ARRAYS.map((key) => out[key].buffer) };
     }
     case 'suggest-pairs':
-      return unwrap(core.suggestPairs(), 'pairing');
+      return { result: unwrap(core.suggestPairs(), 'pairing') };
     case 'check-pairs':
-      return unwrap(core.checkPairs(JSON.stringify(msg.pairing)));
+      return { result: unwrap(core.checkPairs(JSON.stringify(msg.pairing))) };
     default:
       throw new Error(`unknown request type ${msg.type}`);
   }
@@ -49,7 +65,8 @@ function onMessage(event) {
   const msg = event.data;
   const id = msg && Number.isInteger(msg.id) ? msg.id : null;
   try {
-    self.postMessage(Reply.result(id, handle(msg)));
+    const { result, transfer = [] } = handle(msg);
+    self.postMessage(Reply.result(id, result), transfer);
   } catch (err) {
     // A C++ exception that escaped the core arrives as a WebAssembly.Exception or a number.
     const text = err instanceof Error ? err.message : `the core threw ${String(err)}`;
