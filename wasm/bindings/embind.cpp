@@ -44,12 +44,12 @@ class Core {
   std::string load(const std::string& slot, const emscripten::val& bytes, const std::string& name,
                    const emscripten::val& progress) {
     return guarded([&] {
-      std::optional<sm::Character>* target = slotOf(slot);
+      Slot& target = slotOf(slot);
       const std::vector<uint8_t> data = emscripten::convertJSArrayToNumberVector<uint8_t>(bytes);
       sm::Character c = sm::loadGltf(data, name, {}, progressOf(progress));
       json summary = sm::summarize(c);
-      *target = std::move(c);
-      segmentationOf(slot).reset();
+      target.character = std::move(c);
+      target.segmentation.reset();
       return json{{"ok", true}, {"summary", summary}}.dump();
     });
   }
@@ -62,7 +62,7 @@ class Core {
       const sm::Character& c = loaded(slot);
       sm::Segmentation seg = sm::segmentCharacter(c, {}, progressOf(progress));
       json j = sm::segmentationToJson(seg, c.skeleton);
-      segmentationOf(slot) = std::move(seg);
+      slotOf(slot).segmentation = std::move(seg);
       return json{{"ok", true}, {"segmentation", j}}.dump();
     });
   }
@@ -72,7 +72,7 @@ class Core {
   ///  skinJoints: Uint16Array(4V), skinWeights: Float32Array(4V)} (the 4 largest influences,
   /// renormalized), or null if there is none.
   emscripten::val segmentMesh(const std::string& slot) {
-    const std::optional<sm::Segmentation>& seg = segmentationOf(slot);
+    const std::optional<sm::Segmentation>& seg = slotOf(slot).segmentation;
     if (!seg) return emscripten::val::null();
     const sm::Mesh& m = seg->mesh;
     std::vector<float> positions;
@@ -104,8 +104,9 @@ class Core {
   std::string suggestPairs() {
     return guarded([&] {
       requireBoth();
-      sm::Pairing p = sm::suggestPairs(*a_, *b_);
-      return json{{"ok", true}, {"pairing", sm::pairingToJson(p, a_->skeleton, b_->skeleton)}}.dump();
+      const sm::Character &a = *a_.character, &b = *b_.character;
+      sm::Pairing p = sm::suggestPairs(a, b);
+      return json{{"ok", true}, {"pairing", sm::pairingToJson(p, a.skeleton, b.skeleton)}}.dump();
     });
   }
 
@@ -115,15 +116,21 @@ class Core {
       requireBoth();
       json j = json::parse(pairingJson, nullptr, false);
       if (j.is_discarded()) throw sm::InputError("pairing is not valid JSON");
-      sm::Pairing p = sm::pairingFromJson(j, a_->skeleton, b_->skeleton);
+      sm::Pairing p = sm::pairingFromJson(j, a_.character->skeleton, b_.character->skeleton);
       return json{{"ok", true}, {"pairs", p.pairs.size()}}.dump();
     });
   }
 
  private:
-  std::optional<sm::Character>* slotOf(const std::string& slot) {
-    if (slot == "A") return &a_;
-    if (slot == "B") return &b_;
+  /// A character slot: the loaded character and its last segmentation.
+  struct Slot {
+    std::optional<sm::Character> character;
+    std::optional<sm::Segmentation> segmentation;
+  };
+
+  Slot& slotOf(const std::string& slot) {
+    if (slot == "A") return a_;
+    if (slot == "B") return b_;
     throw sm::InputError("unknown slot '" + slot + "' (expected A or B)");
   }
   template <typename T>
@@ -137,22 +144,16 @@ class Core {
     return [progress](std::string_view stage, double fraction) { progress(std::string(stage), fraction); };
   }
   const sm::Character& loaded(const std::string& slot) {
-    const std::optional<sm::Character>* c = slotOf(slot);
-    if (!*c) throw sm::InputError("character " + slot + " is not loaded");
-    return **c;
-  }
-  std::optional<sm::Segmentation>& segmentationOf(const std::string& slot) {
-    if (slot == "A") return segA_;
-    if (slot == "B") return segB_;
-    throw sm::InputError("unknown slot '" + slot + "' (expected A or B)");
+    const std::optional<sm::Character>& c = slotOf(slot).character;
+    if (!c) throw sm::InputError("character " + slot + " is not loaded");
+    return *c;
   }
   void requireBoth() const {
-    if (!a_) throw sm::InputError("character A is not loaded");
-    if (!b_) throw sm::InputError("character B is not loaded");
+    if (!a_.character) throw sm::InputError("character A is not loaded");
+    if (!b_.character) throw sm::InputError("character B is not loaded");
   }
 
-  std::optional<sm::Character> a_, b_;
-  std::optional<sm::Segmentation> segA_, segB_;
+  Slot a_, b_;
 };
 
 }  // namespace

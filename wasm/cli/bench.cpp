@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <functional>
 
 #include "builtin/builtin.h"
@@ -25,12 +24,6 @@ double bestSeconds(int repeats, const std::function<void()>& work) {
     best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
   return best;
-}
-
-std::vector<uint8_t> readBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw sm::InputError("cannot open " + path);
-  return std::vector<uint8_t>(std::istreambuf_iterator<char>(in), {});
 }
 
 }  // namespace
@@ -63,7 +56,7 @@ int bench(const std::vector<std::string>& args) {
         if (e.path().extension() == ".glb") files.push_back(e.path().string());
     std::sort(files.begin(), files.end());
   }
-  for (const std::string& f : files) inputs.emplace_back(std::filesystem::path(f).filename().string(), readBytes(f));
+  for (const std::string& f : files) inputs.emplace_back(std::filesystem::path(f).filename().string(), sm::readFileBytes(f, sm::LoadOptions{}.maxBytes));
   for (const auto& [name, bytes] : inputs) {
     sm::Character c;
     const double s = bestSeconds(kRepeats, [&] {

@@ -139,7 +139,6 @@ std::vector<T> readAccessor(const tinygltf::Model& model, int index, const std::
                              sp.indices.componentType, 1, place + " sparse indices");
     ElementBlock vb = locate(model, sp.values.bufferView, sp.values.byteOffset, sp.count,
                              acc.componentType, components, place + " sparse values");
-    const int isize = componentSize(sp.indices.componentType);
     const int vsize = componentSize(acc.componentType);
     for (int s = 0; s < sp.count; ++s) {
       double di = readComponent(ib.data + s * ib.stride, sp.indices.componentType, false);
@@ -152,7 +151,6 @@ std::vector<T> readAccessor(const tinygltf::Model& model, int index, const std::
             convert(readComponent(vb.data + s * vb.stride + c * vsize, acc.componentType,
                                   acc.normalized),
                     place, i);
-      (void)isize;
     }
   }
   if (componentsOut) *componentsOut = components;

@@ -535,7 +535,6 @@ class Loader {
     const int J = static_cast<int>(jointNodes_.size());
     std::vector<std::vector<std::map<int, double>>> copyWeights(unique);
     std::vector<std::map<int, double>> sum(unique);
-    std::vector<int> copies(unique, 0);
     std::vector<double> conflict(unique, 0);
     std::size_t i = 0;
     auto normalized = [](std::vector<std::pair<int, float>> w) {
@@ -559,7 +558,6 @@ class Loader {
         }
         for (auto& [j, x] : w) sum[u][j] += x;
         copyWeights[u].push_back(std::move(w));
-        ++copies[u];
       }
     int unweighted = 0;
     const int fallback = mainRootJoint();
@@ -815,19 +813,24 @@ Character loadGltf(std::span<const uint8_t> bytes, const std::string& name,
   return Loader(model, name, options, progress).run();
 }
 
-Character loadGltfFile(const std::string& path, const LoadOptions& options,
-                       const ProgressFn& progress) {
+std::vector<uint8_t> readFileBytes(const std::string& path, std::size_t maxBytes) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError("cannot open " + path);
   in.seekg(0, std::ios::end);
   const std::streamoff size = in.tellg();
   if (size < 0) throw InputError("cannot read " + path);
-  if (static_cast<std::size_t>(size) > options.maxBytes)
+  if (static_cast<std::size_t>(size) > maxBytes)
     throw InputError("absurd size: " + path + " has " + std::to_string(size) + " bytes");
   std::vector<uint8_t> bytes(static_cast<std::size_t>(size));
   in.seekg(0);
   in.read(reinterpret_cast<char*>(bytes.data()), size);
   if (!in) throw InputError("cannot read " + path);
+  return bytes;
+}
+
+Character loadGltfFile(const std::string& path, const LoadOptions& options,
+                       const ProgressFn& progress) {
+  const std::vector<uint8_t> bytes = readFileBytes(path, options.maxBytes);
   std::string name = path.substr(path.find_last_of('/') == std::string::npos ? 0 : path.find_last_of('/') + 1);
   return loadGltf(bytes, name, options, progress);
 }

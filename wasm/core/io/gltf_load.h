@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "character/character.h"
 #include "common/progress.h"
@@ -30,6 +31,9 @@ struct LoadOptions {
 /// Cost: linear in the file size (welding uses a spatial hash).
 Character loadGltf(std::span<const uint8_t> bytes, const std::string& name,
                    const LoadOptions& options = {}, const ProgressFn& progress = {});
+
+/// The bytes of a file; throws InputError if it cannot be read or is larger than maxBytes.
+std::vector<uint8_t> readFileBytes(const std::string& path, std::size_t maxBytes);
 
 /// Reads a file and parses it with loadGltf. Throws InputError if it cannot be read.
 Character loadGltfFile(const std::string& path, const LoadOptions& options = {},
