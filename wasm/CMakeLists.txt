@@ -1,6 +1,8 @@
 # The core library: every stage under core/, plain C++20, no Emscripten headers.
 file(GLOB_RECURSE SM_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp)
 add_library(spheremorph_core STATIC ${SM_CORE_SOURCES})
+# The exact predicates need every product rounded on its own: no fused multiply-add contraction.
+set_source_files_properties(core/mesh/predicates.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_include_directories(spheremorph_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core)
 target_include_directories(spheremorph_core SYSTEM PUBLIC ${SM_SYSINC})
 target_compile_definitions(spheremorph_core PUBLIC EIGEN_MPL2_ONLY)
