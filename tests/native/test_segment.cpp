@@ -1,5 +1,5 @@
-// Stage 1, segmentation by skinning weights: the pieces on tiny synthetic meshes (level-set cut,
-// Alg. 1 / Alg. 2 relabelling, loops), then every invariant of checkSegmentation and the quality
+// Stage 1, segmentation by skinning weights: the pieces on tiny synthetic meshes (max flow,
+// k-way fuzzy clustering, band field, level-set cut, Alg. 1 / Alg. 2 relabelling, loops), then every invariant of checkSegmentation and the quality
 // figures on the single-surface corpus characters and the built-ins, then the errors.
 #include <gtest/gtest.h>
 
@@ -18,8 +18,11 @@
 #include "io/gltf_load.h"
 #include "mesh/topology.h"
 #include "segment/compliance.h"
+#include "segment/cut_band.h"
 #include "segment/dual_graph.h"
+#include "segment/fuzzy_clustering.h"
 #include "segment/level_set_cut.h"
+#include "segment/push_relabel.h"
 #include "segment/relabel.h"
 #include "segment/segment.h"
 #include "segment/segment_json.h"
@@ -267,6 +270,165 @@ TEST(SegmentSynthetic, LevelSetCutKeepsCornerAttributesOnTheirTriangle) {
   EXPECT_NEAR(skin.weight(3, 1), 0.5, 1e-6);
 }
 
+// The network of Cormen et al. (Introduction to Algorithms, Fig. 26.6): s = 0, v1..v4 = 1..4,
+// t = 5. The maximum flow is 23; the only minimum cut is {s, v1, v2, v4} | {v3, t}
+// (v1->v3 12 + v4->v3 7 + v4->t 4).
+TEST(SegmentMaxFlow, PushRelabelFindsTheTextbookMinimumCut) {
+  sm::PushRelabel g(6);
+  g.addEdge(0, 1, 16);
+  g.addEdge(0, 2, 13);
+  g.addEdge(1, 3, 12);
+  g.addEdge(2, 1, 4);
+  g.addEdge(2, 4, 14);
+  g.addEdge(3, 2, 9);
+  g.addEdge(3, 5, 20);
+  g.addEdge(4, 3, 7);
+  const int last = g.addEdge(4, 5, 4);
+  EXPECT_DOUBLE_EQ(g.solve(0, 5), 23.0);
+  const std::vector<bool> source{true, true, true, false, true, false};
+  for (int v = 0; v < 6; ++v) EXPECT_EQ(g.sourceSide(v), source[v]) << v;
+  EXPECT_DOUBLE_EQ(g.flow(last), 4.0);  // v4 -> t is saturated
+}
+
+// Undirected edges (both arcs of one capacity), as on the dual graph: a 2 x 3 grid of nodes
+// between s and t, cheapest to cut across the middle column (capacity 0.5 + 0.25).
+TEST(SegmentMaxFlow, UndirectedGridCutsTheCheapestColumn) {
+  //   s - a0 - a1 - a2 - t      a0..a2 = 1..3, b0..b2 = 4..6, s = 0, t = 7
+  //       |    |    |           horizontal a0-a1 0.5, a1-a2 3; b0-b1 0.25, b1-b2 3; rungs 1
+  //   s - b0 - b1 - b2 - t
+  sm::PushRelabel g(8);
+  for (int r : {1, 4}) {
+    g.addEdge(0, r, 10, 10);
+    g.addEdge(r + 2, 7, 10, 10);
+  }
+  g.addEdge(1, 2, 0.5, 0.5);
+  g.addEdge(2, 3, 3, 3);
+  g.addEdge(4, 5, 0.25, 0.25);
+  g.addEdge(5, 6, 3, 3);
+  for (int c = 0; c < 3; ++c) g.addEdge(1 + c, 4 + c, 1, 1);
+  EXPECT_DOUBLE_EQ(g.solve(0, 7), 0.75);
+  const std::vector<bool> source{true, true, false, false, true, false, false, false};
+  for (int v = 0; v < 8; ++v) EXPECT_EQ(g.sourceSide(v), source[v]) << v;
+}
+
+// Random networks against a plain Edmonds-Karp: the same value, and the reported source side is a
+// cut of exactly that capacity (so it is a minimum cut).
+TEST(SegmentMaxFlow, PushRelabelAgreesWithEdmondsKarpOnRandomNetworks) {
+  std::srand(7);
+  auto rnd = [] { return std::rand() / (RAND_MAX + 1.0); };
+  for (int round = 0; round < 200; ++round) {
+    const int n = 2 + static_cast<int>(rnd() * 30);
+    std::vector<std::vector<double>> cap(n, std::vector<double>(n, 0.0));
+    sm::PushRelabel g(n);
+    const int m = static_cast<int>(rnd() * 4 * n);
+    for (int e = 0; e < m; ++e) {
+      const int a = static_cast<int>(rnd() * n), b = static_cast<int>(rnd() * n);
+      if (a == b) continue;
+      const double c = rnd() < 0.2 ? 0.0 : std::floor(rnd() * 10) / 4, r = rnd() < 0.5 ? c : 0.0;
+      g.addEdge(a, b, c, r);
+      cap[a][b] += c;
+      cap[b][a] += r;
+    }
+    const int s = 0, t = n - 1;
+    // Edmonds-Karp on the capacity matrix.
+    std::vector<std::vector<double>> res = cap;
+    double expected = 0;
+    for (;;) {
+      std::vector<int> prev(n, -1);
+      prev[s] = s;
+      std::vector<int> q{s};
+      for (std::size_t i = 0; i < q.size() && prev[t] < 0; ++i)
+        for (int v = 0; v < n; ++v)
+          if (prev[v] < 0 && res[q[i]][v] > 1e-12) prev[v] = q[i], q.push_back(v);
+      if (prev[t] < 0) break;
+      double d = 1e300;
+      for (int v = t; v != s; v = prev[v]) d = std::min(d, res[prev[v]][v]);
+      for (int v = t; v != s; v = prev[v]) res[prev[v]][v] -= d, res[v][prev[v]] += d;
+      expected += d;
+    }
+    const double value = g.solve(s, t);
+    EXPECT_NEAR(value, expected, 1e-9) << "round " << round;
+    EXPECT_TRUE(g.sourceSide(s));
+    EXPECT_FALSE(g.sourceSide(t));
+    double cut = 0;
+    for (int a = 0; a < n; ++a)
+      for (int b = 0; b < n; ++b)
+        if (g.sourceSide(a) && !g.sourceSide(b)) cut += cap[a][b];
+    EXPECT_NEAR(cut, expected, 1e-9) << "round " << round;
+  }
+}
+
+// k-way clustering on a path of five triangles (dual arcs of length 1), two clusters, γ = 1,
+// d0 = 1. Compliance: t0 {3, 0}, t1 {3, 0}, t2 {2, 1}, t3 {1, 2}, t4 {0, 3}.
+//  Start: rep0 = t0 (first of the largest), rep1 = t4. P(t2) = (2/3, 1/3) / 1, P(t3) = (1/4, 1)/1.25.
+//  Re-choice: cluster 0, Σ P·Dist over x = t0, t1, t2, t3 = 2.93, 2.07, 3.2, 5.67 -> t1;
+//             cluster 1 over x = t2, t3, t4 = 2.8, 1.33, 1.47 -> t3.
+//  With reps (t1, t3): P(t2) = (1, 1/2)/1.5 = (2/3, 1/3), P(t3) = (1/3, 2)/(7/3) = (1/7, 6/7);
+//  the next re-choice keeps both (1.95 < 2.76, 3.14; 1.33 < 1.52, 2.86): settled after 2.
+TEST(SegmentClustering, KWayOnAPathSettlesOnHandComputedRepresentatives) {
+  sm::DualGraph g;
+  const int F = 5;
+  g.neighbor.assign(F, {-1, -1, -1});
+  g.distance.assign(F, {0, 0, 0});
+  for (int t = 0; t < F; ++t) {
+    if (t > 0) g.neighbor[t][0] = t - 1, g.distance[t][0] = 1;
+    if (t + 1 < F) g.neighbor[t][1] = t + 1, g.distance[t][1] = 1;
+  }
+  sm::SparseTriangleValues c;
+  const double table[F][2] = {{3, 0}, {3, 0}, {2, 1}, {1, 2}, {0, 3}};
+  for (int t = 0; t < F; ++t) {
+    for (int j = 0; j < 2; ++j)
+      if (table[t][j] > 0) {
+        c.group.push_back(j);
+        c.value.push_back(table[t][j]);
+      }
+    c.offsets.push_back(static_cast<int>(c.group.size()));
+  }
+  sm::FuzzyClusteringOptions o;
+  o.complianceExponent = 1;
+  o.distanceOffset = 1;
+  const sm::FuzzyClustering r = sm::fuzzyClusterKWay(g, c, 2, o);
+  EXPECT_EQ(r.representative, (std::vector<int>{1, 3}));
+  EXPECT_EQ(r.iterations, 2);
+  EXPECT_TRUE(r.converged);
+  EXPECT_NEAR(r.probability.at(0, 0), 1.0, 1e-12);
+  EXPECT_NEAR(r.probability.at(2, 0), 2.0 / 3, 1e-12);
+  EXPECT_NEAR(r.probability.at(2, 1), 1.0 / 3, 1e-12);
+  EXPECT_NEAR(r.probability.at(3, 0), 1.0 / 7, 1e-12);
+  EXPECT_NEAR(r.probability.at(3, 1), 6.0 / 7, 1e-12);
+  EXPECT_EQ(r.probability.at(4, 0), 0.0);  // no compliance, no probability
+  EXPECT_EQ(r.label, (std::vector<int>{0, 0, 0, 1, 1}));
+  // No re-choice allowed: the start, and P from it.
+  o.maxIterations = 0;
+  const sm::FuzzyClustering s = sm::fuzzyClusterKWay(g, c, 2, o);
+  EXPECT_EQ(s.representative, (std::vector<int>{0, 4}));
+  EXPECT_NEAR(s.probability.at(3, 0), 0.2, 1e-12);
+  EXPECT_FALSE(s.converged);
+}
+
+// The band field on a cylinder (rings 0.2 apart) cut by the minimum cut at y = 1: within one ring
+// of it g = f, beyond it f where it agrees with the side and ±floor where it does not.
+TEST(SegmentBand, FieldFollowsTheWeightsInTheBandAndTheCutOutside) {
+  const sm::Character c = makeCylinder(8, 10, 2.0, 2, [](double) { return std::vector<double>{1.0, 0.0}; });
+  const sm::Mesh& m = c.mesh;
+  std::vector<uint8_t> child(m.triangleCount(), 0);
+  for (int t = 0; t < m.triangleCount(); ++t) {
+    double y = 0;
+    for (int v : m.triangles[t]) y += m.positions[v].y() / 3;
+    child[t] = y > 1.0;
+  }
+  std::vector<double> f(m.vertexCount());
+  for (int v = 0; v < m.vertexCount(); ++v) f[v] = m.positions[v].y() - 1.5;  // crossing 2.5 rings up
+  const std::vector<double> g = sm::bandCutField(m, child, f, 1, 0.05);
+  for (int v = 0; v < m.vertexCount(); ++v) {
+    const double y = m.positions[v].y();
+    if (std::abs(y - 1.0) < 0.21) EXPECT_DOUBLE_EQ(g[v], f[v]) << y;       // rings 0 and 1
+    else if (y > 1.0 && y < 1.5) EXPECT_DOUBLE_EQ(g[v], 0.05) << y;        // child side, f < 0
+    else if (y > 1.5) EXPECT_DOUBLE_EQ(g[v], f[v]) << y;                   // child side, f > 0
+    else EXPECT_DOUBLE_EQ(g[v], f[v]) << y;                                // parent side, f < 0
+  }
+}
+
 // Hand-made labellings on a strip of triangles, tree: 0 -> {1 -> 2, 3}.
 std::vector<std::array<int, 3>> strip(int n) {
   std::vector<std::array<int, 3>> nb(n, {-1, -1, -1});
@@ -359,6 +521,17 @@ TEST_P(SegmentCorpus, CreaseSmoothingKeepsInvariantsAndBalance) {
   const sm::Segmentation seg = sm::segmentCharacter(c, options);
   for (const std::string& p : sm::checkSegmentation(seg, c.skeleton)) ADD_FAILURE() << p;
   EXPECT_LT(seg.boundaryBalance, seg.boundaryBalanceNaive);
+}
+
+// The earlier level-set boundary stays available for comparison and keeps every invariant.
+TEST_P(SegmentCorpus, LevelSetBoundaryForComparisonKeepsInvariants) {
+  const std::string path = smtest::corpusFile(GetParam());
+  SM_REQUIRE_CORPUS(path);
+  const sm::Character c = sm::loadGltfFile(path);
+  sm::SegmentOptions options;
+  options.boundary = sm::SegmentOptions::Boundary::LevelSet;
+  const sm::Segmentation seg = sm::segmentCharacter(c, options);
+  expectValidAndGood(c, seg);
 }
 
 INSTANTIATE_TEST_SUITE_P(Segment, SegmentCorpus,
@@ -510,6 +683,26 @@ TEST(SegmentErrors, BadOptionsAreNamed) {
   } catch (const sm::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("smoothing.step"), std::string::npos);
   }
+}
+
+TEST(SegmentErrors, BadMinCutOptionsAreNamed) {
+  auto expectNamed = [](const sm::SegmentOptions& o, const std::string& name) {
+    try {
+      o.validate();
+      ADD_FAILURE() << name;
+    } catch (const sm::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+    }
+  };
+  sm::SegmentOptions a;
+  a.cut.epsilon = 1.5;
+  expectNamed(a, "cut.epsilon");
+  sm::SegmentOptions b;
+  b.clustering.candidates = 0;
+  expectNamed(b, "clustering.candidates");
+  sm::SegmentOptions d;
+  d.bandRings = -1;
+  expectNamed(d, "bandRings");
 }
 
 // checkSegmentation catches what it promises to catch.

@@ -68,4 +68,28 @@ Character Character::copy() const {
   return c;
 }
 
+void appendBlendedSkinRow(SkinWeights& skin, int a, int b, double s) {
+  std::vector<std::pair<int, float>> row;
+  auto add = [&](int v, double f) {
+    for (int i = skin.offsets[v]; i < skin.offsets[v + 1]; ++i) {
+      auto it = std::find_if(row.begin(), row.end(), [&](auto& p) { return p.first == skin.joints[i]; });
+      const float w = static_cast<float>(f * skin.weights[i]);
+      if (it == row.end()) row.emplace_back(skin.joints[i], w);
+      else it->second += w;
+    }
+  };
+  add(a, 1 - s);
+  add(b, s);
+  std::erase_if(row, [](auto& p) { return p.second <= 0.0f; });
+  std::sort(row.begin(), row.end(), [](auto& x, auto& y) {
+    return x.second != y.second ? x.second > y.second : x.first < y.first;
+  });
+  for (auto [j, w] : row) {
+    skin.joints.push_back(j);
+    skin.weights.push_back(w);
+  }
+  skin.offsets.push_back(static_cast<int>(skin.joints.size()));
+}
+
+
 }  // namespace sm

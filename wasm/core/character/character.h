@@ -82,6 +82,10 @@ struct SkinWeights {
   float weight(int v, int j) const;
 };
 
+/// Appends a row for a new vertex: (1 − s)·row(a) + s·row(b), sorted by decreasing weight (ties
+/// by joint). For vertices made on the edge (a, b) by cuts and splits.
+void appendBlendedSkinRow(SkinWeights& skin, int a, int b, double s);
+
 struct Image {
   std::string name;
   std::string mimeType;        // image/png or image/jpeg

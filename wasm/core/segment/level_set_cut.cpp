@@ -12,33 +12,6 @@ void perturbAwayFromZero(std::vector<double>& values, double delta) {
     if (std::abs(v) < delta) v = v > 0 ? delta : -delta;
 }
 
-namespace {
-
-// Skin row (1-s)·a + s·b, sorted by decreasing weight.
-void appendInterpolatedRow(SkinWeights& skin, int a, int b, double s) {
-  std::vector<std::pair<int, float>> row;
-  auto add = [&](int v, double f) {
-    for (int i = skin.offsets[v]; i < skin.offsets[v + 1]; ++i) {
-      auto it = std::find_if(row.begin(), row.end(), [&](auto& p) { return p.first == skin.joints[i]; });
-      const float w = static_cast<float>(f * skin.weights[i]);
-      if (it == row.end()) row.emplace_back(skin.joints[i], w);
-      else it->second += w;
-    }
-  };
-  add(a, 1 - s);
-  add(b, s);
-  std::erase_if(row, [](auto& p) { return p.second <= 0.0f; });
-  std::sort(row.begin(), row.end(), [](auto& x, auto& y) {
-    return x.second != y.second ? x.second > y.second : x.first < y.first;
-  });
-  for (auto [j, w] : row) {
-    skin.joints.push_back(j);
-    skin.weights.push_back(w);
-  }
-  skin.offsets.push_back(static_cast<int>(skin.joints.size()));
-}
-
-}  // namespace
 
 int cutAlongZeroLevel(Mesh& mesh, SkinWeights& skin, std::vector<double>& values,
                       const std::vector<uint8_t>& mask, const std::vector<std::vector<int>*>& perTriangle) {
@@ -59,7 +32,7 @@ int cutAlongZeroLevel(Mesh& mesh, SkinWeights& skin, std::vector<double>& values
     const double s = values[lo] / (values[lo] - values[hi]);  // zero crossing from lo
     v = mesh.vertexCount();
     mesh.positions.push_back((1 - s) * mesh.positions[lo] + s * mesh.positions[hi]);
-    appendInterpolatedRow(skin, lo, hi, s);
+    appendBlendedSkinRow(skin, lo, hi, s);
     values.push_back(0.0);
   }
   // Corner attributes of a new corner at the crossing of edge (corner i -> corner j) of triangle t.

@@ -11,6 +11,9 @@
 #include "mesh/topology.h"
 #include "segment/boundary_loops.h"
 #include "segment/compliance.h"
+#include "segment/cut_band.h"
+#include "segment/fuzzy_clustering.h"
+#include "segment/fuzzy_min_cut.h"
 #include "segment/level_set_cut.h"
 #include "segment/region_disk.h"
 #include "segment/relabel.h"
@@ -31,6 +34,16 @@ void SegmentOptions::validate() const {
   if (!(perturbation > 0 && perturbation < 0.1)) bad("perturbation must be in (0, 0.1)");
   if (minTriangles < 1) bad("minTriangles must be >= 1");
   if (!(keepShare >= 0 && keepShare <= 1)) bad("keepShare must be in [0, 1]");
+  if (clustering.maxIterations < 0 || clustering.maxIterations > 1000) bad("clustering.maxIterations must be in [0, 1000]");
+  if (!(clustering.complianceExponent >= 0 && clustering.complianceExponent <= 16)) bad("clustering.complianceExponent must be in [0, 16]");
+  if (!(clustering.distanceOffset > 0 && std::isfinite(clustering.distanceOffset))) bad("clustering.distanceOffset must be > 0");
+  if (clustering.candidates < 1 || clustering.candidates > 1000) bad("clustering.candidates must be in [1, 1000]");
+  if (!(cut.epsilon >= 0 && cut.epsilon <= 1)) bad("cut.epsilon must be in [0, 1]");
+  if (!(cut.crease >= 0 && std::isfinite(cut.crease))) bad("cut.crease must be >= 0");
+  if (!(cut.crossingFloor > 0 && std::isfinite(cut.crossingFloor))) bad("cut.crossingFloor must be > 0");
+  if (!(cut.crossingRadius >= 0 && std::isfinite(cut.crossingRadius))) bad("cut.crossingRadius must be >= 0");
+  if (bandRings < 0 || bandRings > 100) bad("bandRings must be in [0, 100]");
+  if (!(bandFloor > 0 && bandFloor < 1)) bad("bandFloor must be in (0, 1)");
 }
 
 void requireSegmentableSurface(const Character& character) {
@@ -130,14 +143,25 @@ Segmentation segmentCharacter(const Character& character, const SegmentOptions& 
   Mesh& mesh = seg.mesh;
   if (mesh.triangleMaterial.size() != mesh.triangles.size()) mesh.triangleMaterial.assign(mesh.triangles.size(), 0);
 
-  // 1-3: crisp labelling, tree, Alg. 1 / Alg. 2 relabelling of the seeds.
+  // 1-3: crisp labelling (k = the joints that own triangles), tree, k-way fuzzy clustering,
+  // Alg. 1 / Alg. 2 relabelling of the seeds.
+  const bool minCut = options.boundary == SegmentOptions::Boundary::MinCut;
   const std::vector<int> largest = largestComplianceJoints(mesh, seg.skin);
   std::vector<std::array<int, 3>> neighbors = triangleNeighbors(mesh.triangles);
   SegmentTree tree = decideSegmentTree(skeleton, mesh, largest, neighbors, options.keepShare);
+  const int S0 = static_cast<int>(tree.joint.size());
   std::vector<int> seed = tree.triangleLabel;
+  FuzzyClustering clusters;
+  if (minCut) {
+    clusters = fuzzyClusterKWay(buildDualGraph(mesh, options.dualGraph),
+                                groupCompliance(mesh, seg.skin, tree.jointSegment), S0, options.clustering);
+    for (int t = 0; t < mesh.triangleCount(); ++t) seed[t] = clusters.label[t] >= 0 ? clusters.label[t] : 0;
+    seg.notes.push_back("fuzzy clustering: k = " + std::to_string(S0) + ", representatives " +
+                        (clusters.converged ? "settled after " : "still moving after ") +
+                        std::to_string(clusters.iterations) + " re-choices");
+  }
   relabelUntilValid(neighbors, tree.parent, seed);
 
-  const int S0 = static_cast<int>(tree.joint.size());
   std::vector<WorkSegment> segs(S0);
   for (int s = 0; s < S0; ++s) segs[s] = {tree.joint[s], tree.parent[s], true};
   std::vector<int> jointSegment = tree.jointSegment;
@@ -154,6 +178,7 @@ Segmentation segmentCharacter(const Character& character, const SegmentOptions& 
   };
 
   // 4: top-down cuts.
+  int levelSetFallbacks = 0;  // children whose fuzzy region borders only one side
   std::vector<int> queue = orderedChildren(0);
   int done = 0;
   for (std::size_t qi = 0; qi < queue.size(); ++qi) {
@@ -191,8 +216,9 @@ Segmentation segmentCharacter(const Character& character, const SegmentOptions& 
     const int F = mesh.triangleCount();
     std::vector<uint8_t> avail(F, 0);
     for (int t = 0; t < F; ++t) avail[t] = label[t] == p;
-    // Fuzzy region and crease-aware smoothing.
-    if (options.smoothing.iterations > 0 || options.smoothing.snap > 0) {
+    // Neighbourhood of the weight crossing, crease-aware smoothing and snapping, then the
+    // minimum cut in the fuzzy region and the cut field restricted to a band around it.
+    if (minCut || options.smoothing.iterations > 0 || options.smoothing.snap > 0) {
       const DualGraph graph = buildDualGraph(mesh, options.dualGraph);
       std::vector<int> sources;
       for (int t = 0; t < F; ++t) {
@@ -201,14 +227,44 @@ Segmentation segmentCharacter(const Character& character, const SegmentOptions& 
         const bool a = f[tri[0]] > 0, b = f[tri[1]] > 0, d = f[tri[2]] > 0;
         if (a != b || a != d) sources.push_back(t);
       }
-      const std::vector<double> dist = dualDistances(graph, sources, avail, options.fuzzyRadius);
+      const double reach = minCut ? std::max(options.fuzzyRadius, options.cut.crossingRadius) : options.fuzzyRadius;
+      const std::vector<double> dist = dualDistances(graph, sources, avail, reach);
       std::vector<uint8_t> active(V, 0);
       for (int t = 0; t < F; ++t)
-        if (std::isfinite(dist[t]))
+        if (dist[t] <= options.fuzzyRadius)
           for (int v : mesh.triangles[t]) active[v] = 1;
       smoothFieldAcrossCreases(mesh, graph, f, active, options.smoothing);
       if (options.smoothing.snap > 0)
         snapFieldToCreases(vertexCreaseStrength(mesh, graph), f, active, options.smoothing.snap);
+      if (minCut) {
+        // q: the probability of c's subtree, from the input triangle each refined one lies in.
+        std::vector<uint8_t> clusterIn(S0, 0);
+        for (int g = 0; g < S0; ++g) {
+          int a = g;
+          while (!segs[a].alive) a = segs[a].parent;
+          clusterIn[g] = inSubtree(segs, a, c);
+        }
+        std::vector<double> q(F, 0.0);
+        const SparseTriangleValues& P = clusters.probability;
+        for (int t = 0; t < F; ++t)
+          for (int i = P.offsets[source[t]]; i < P.offsets[source[t] + 1]; ++i)
+            if (clusterIn[P.group[i]]) q[t] += P.value[i];
+        FuzzyCutInput cin;
+        cin.mesh = &mesh;
+        cin.graph = &graph;
+        cin.available = &avail;
+        cin.childProbability = &q;
+        cin.field = &f;
+        cin.crossingDistance = &dist;
+        std::vector<uint8_t> repIn(character.mesh.triangleCount(), 0), core(F, 0);
+        for (int g = 0; g < S0; ++g)
+          if (clusterIn[g] && clusters.representative[g] >= 0) repIn[clusters.representative[g]] = 1;
+        for (int t = 0; t < F; ++t) core[t] = avail[t] && repIn[source[t]];
+        cin.childCore = &core;
+        const FuzzyCut cut = minCutInFuzzyRegion(cin, options.cut);
+        if (cut.solved) f = bandCutField(mesh, cut.childSide, f, options.bandRings, options.bandFloor);
+        else ++levelSetFallbacks;
+      }
     }
     perturbAwayFromZero(f, options.perturbation);
     cutAlongZeroLevel(mesh, seg.skin, f, avail, {&label, &source, &seed});
@@ -248,6 +304,10 @@ Segmentation segmentCharacter(const Character& character, const SegmentOptions& 
       if (disk[t]) label[t] = c;
     for (int g : orderedChildren(c)) queue.push_back(g);
   }
+
+  if (levelSetFallbacks > 0)
+    seg.notes.push_back(std::to_string(levelSetFallbacks) +
+                        " cuts used the weight crossing alone: their fuzzy region bordered only one side");
 
   // 5: segments too small after their children were cut out go into their parent (a disk with
   // holes glued to its parent along its one parent loop leaves a sphere with holes).
