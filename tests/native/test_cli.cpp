@@ -108,6 +108,36 @@ TEST(Cli, GenerateIsDeterministic) {
   }
 }
 
+TEST(Cli, ParamJsonHasTheContractFieldsAndWritesTheSpheres) {
+  const std::string out = tempPath("spheres.glb");
+  std::filesystem::remove(out);
+  CliRun r = run("param builtin:biped --json --spheres " + out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["mode"], "hierarchical");
+  for (const char* key : {"spheres", "inverted", "area_within_2", "area_within_1", "area_median_abs", "angle_mean_abs",
+                          "seconds", "triangles_per_second"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["inverted"], 0);
+  ASSERT_GT(j["spheres"].size(), 1u);
+  for (const auto& s : j["spheres"])
+    for (const char* key : {"joint", "vertices", "triangles", "inverted", "area_within_2", "angle_mean_abs"})
+      EXPECT_TRUE(s.contains(key)) << key;
+  // The spheres file: one named node per sphere, unit positions, the bind positions beside them.
+  std::ifstream f(out, std::ios::binary);
+  const std::string glb(std::istreambuf_iterator<char>(f), {});
+  ASSERT_GT(glb.size(), 1000u);
+  EXPECT_EQ(glb.substr(0, 4), "glTF");
+  EXPECT_NE(glb.find("_POSITION_3D"), std::string::npos);
+  EXPECT_NE(glb.find("\"name\":\"Hips\""), std::string::npos);
+  CliRun single = run("param builtin:biped --single-sphere --json");
+  ASSERT_EQ(single.status, 0) << single.err;
+  const nlohmann::json s = nlohmann::json::parse(single.out);
+  EXPECT_EQ(s["mode"], "single-sphere");
+  EXPECT_EQ(s["spheres"].size(), 1u);
+  EXPECT_EQ(s["inverted"], 0);
+}
+
 void expectError(const std::string& args, const std::string& fragment) {
   CliRun r = run(args);
   EXPECT_EQ(r.status, 2) << args;

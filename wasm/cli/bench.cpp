@@ -12,6 +12,7 @@
 #include "io/gltf_save.h"
 #include "mesh/topology.h"
 #include "segment/segment.h"
+#include "sphere/parameterize.h"
 
 namespace smcli {
 namespace {
@@ -32,17 +33,17 @@ int bench(const std::vector<std::string>& args) {
   std::string stage = "all";
   std::vector<std::string> files;
   for (const std::string& a : args) {
-    if (a == "load" || a == "generate" || a == "segment" || a == "all") stage = a;
+    if (a == "load" || a == "generate" || a == "segment" || a == "param" || a == "all") stage = a;
     else files.push_back(a);
   }
   constexpr int kRepeats = 3;
   std::printf("%-24s %-9s %9s %10s %14s\n", "input", "stage", "triangles", "seconds", "triangles/s");
   std::vector<std::pair<std::string, std::vector<uint8_t>>> inputs;
-  if (stage == "generate" || stage == "all" || (stage == "segment" && files.empty())) {
+  if (stage == "generate" || stage == "all" || ((stage == "segment" || stage == "param") && files.empty())) {
     for (const sm::BuiltinInfo& b : sm::builtinCharacters()) {
       sm::Character c;
       const double s = bestSeconds(kRepeats, [&] { c = b.make(); });
-      if (stage != "segment")
+      if (stage != "segment" && stage != "param")
         std::printf("%-24s %-9s %9d %10.4f %14.0f\n", ("builtin:" + b.id).c_str(), "generate",
                     c.mesh.triangleCount(), s, c.mesh.triangleCount() / s);
       if (files.empty()) inputs.emplace_back("builtin:" + b.id, sm::saveGlb(c));
@@ -66,16 +67,31 @@ int bench(const std::vector<std::string>& args) {
     const int triangles = c.mesh.triangleCount();
     if (stage == "all" || stage == "load")
       std::printf("%-24s %-9s %9d %10.4f %14.0f\n", name.c_str(), "load", triangles, s, triangles / s);
-    if (stage == "all" || stage == "segment") {
+    if (stage == "all" || stage == "segment" || stage == "param") {
       try {
         sm::requireSegmentableSurface(c);
       } catch (const sm::InputError& e) {
-        std::printf("%-24s %-9s %9d %10s   (cannot be segmented: %s)\n", name.c_str(), "segment",
+        std::printf("%-24s %-9s %9d %10s   (cannot be segmented: %s)\n", name.c_str(), stage == "param" ? "param" : "segment",
                     triangles, "-", e.what());
         continue;
       }
-      const double t = bestSeconds(kRepeats, [&] { sm::segmentCharacter(c); });
-      std::printf("%-24s %-9s %9d %10.4f %14.0f\n", name.c_str(), "segment", triangles, t, triangles / t);
+      sm::Segmentation seg;
+      const double t = bestSeconds(kRepeats, [&] { seg = sm::segmentCharacter(c); });
+      if (stage != "param")
+        std::printf("%-24s %-9s %9d %10.4f %14.0f\n", name.c_str(), "segment", triangles, t, triangles / t);
+      if (stage == "segment") continue;
+      // Stage 2 in both modes: one run each (seconds of the stage alone, segmentation excluded).
+      for (const bool single : {false, true}) {
+        const char* label = single ? "param-1" : "param";
+        try {
+          const sm::SphereParameterization p = single ? sm::parameterizeSingleSphere(c) : sm::parameterizeHierarchical(c, seg);
+          std::printf("%-24s %-9s %9d %10.4f %14.0f   area within 2: %.3f, fallbacks %d\n", name.c_str(), label,
+                      p.totals.ownTriangles, p.seconds, p.trianglesPerSecond, p.totals.areaWithin2,
+                      p.totals.fallbackInsertions);
+        } catch (const std::exception& e) {
+          std::printf("%-24s %-9s %9d %10s   (failed: %s)\n", name.c_str(), label, triangles, "-", e.what());
+        }
+      }
     }
   }
   return 0;

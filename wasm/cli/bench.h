@@ -7,7 +7,8 @@
 namespace smcli {
 
 /// Prints one line per input and stage: seconds (best of `repeats`) and triangles per second.
-/// Stages: load (parse + weld + topology), generate (the built-ins), segment (stage 1). With no FILE, the
+/// Stages: load (parse + weld + topology), generate (the built-ins), segment (stage 1), param
+/// (stage 2, hierarchical "param" and single-sphere "param-1", one run each). With no FILE, the
 /// inputs are the built-ins and every .glb in ../shared/characters (when present).
 int bench(const std::vector<std::string>& args);
 

@@ -5,10 +5,14 @@
 //   spheremorph suggest-pairs A B            a major-joint pairing {"pairs": [[a, b], ...]}
 //   spheremorph generate DIR                 writes the built-in characters DIR/<id>.glb
 //   spheremorph segment FILE [--json] [--glb OUT.glb] [--field dominant|sum] [--crease λ]
-//                          [--smooth N] [--snap κ] [--keep-share s]
+//                          [--smooth N] [--snap κ] [--keep-share s] [--boundary mincut|levelset]
+//                          [--epsilon ε] [--cut-crease λ] [--band N] [--crossing-radius r]
 //                                            stage 1: segments by skinning weights (JSON with
 //                                            --json; OUT.glb coloured by segment; options of
 //                                            sm::SegmentOptions)
+//   spheremorph param FILE [--single-sphere] [--json] [--spheres OUT.glb]
+//                                            stage 2: one bijective sphere per segment (or one
+//                                            for the whole character); figures of ch. 7.1
 //   spheremorph bench [STAGE] [FILE...]      timings per stage (see bench.h)
 //
 // FILE may be a .glb/.gltf path or builtin:<id> (biped, quadruped, hexapod). Any failure prints
@@ -29,13 +33,17 @@
 #include "pairing/suggest_pairs.h"
 #include "segment/segment.h"
 #include "segment/segment_json.h"
+#include "sphere/parameterize.h"
+#include "sphere/sphere_json.h"
+#include "io/spheres_glb.h"
 
 namespace {
 
 constexpr const char* kUsage =
     "usage: spheremorph inspect FILE [--json] | convert IN OUT.glb | suggest-pairs A B | "
     "generate DIR | segment FILE [--json] [--glb OUT.glb] [--field dominant|sum] [--crease L] "
-    "[--smooth N] [--snap K] [--keep-share S] | bench [load|generate|segment] [FILE...]";
+    "[--smooth N] [--snap K] [--keep-share S] [--boundary mincut|levelset] [--epsilon E] [--cut-crease L] [--band N] [--crossing-radius R] | param FILE [--single-sphere] [--json] [--spheres OUT.glb] | "
+    "bench [load|generate|segment|param] [FILE...]";
 
 struct UsageError : sm::InputError {
   using sm::InputError::InputError;
@@ -129,6 +137,15 @@ int run(const std::vector<std::string>& args) {
       else if (args[i] == "--smooth" && i + 1 < args.size()) options.smoothing.iterations = static_cast<int>(numberArgument(args[i], args[i + 1])), ++i;
       else if (args[i] == "--snap" && i + 1 < args.size()) options.smoothing.snap = numberArgument(args[i], args[i + 1]), ++i;
       else if (args[i] == "--keep-share" && i + 1 < args.size()) options.keepShare = numberArgument(args[i], args[i + 1]), ++i;
+      else if (args[i] == "--epsilon" && i + 1 < args.size()) options.cut.epsilon = numberArgument(args[i], args[i + 1]), ++i;
+      else if (args[i] == "--cut-crease" && i + 1 < args.size()) options.cut.crease = numberArgument(args[i], args[i + 1]), ++i;
+      else if (args[i] == "--band" && i + 1 < args.size()) options.bandRings = static_cast<int>(numberArgument(args[i], args[i + 1])), ++i;
+      else if (args[i] == "--crossing-radius" && i + 1 < args.size()) options.cut.crossingRadius = numberArgument(args[i], args[i + 1]), ++i;
+      else if (args[i] == "--boundary" && i + 1 < args.size()) {
+        const std::string b = args[++i];
+        if (b != "mincut" && b != "levelset") throw UsageError("--boundary takes mincut or levelset");
+        options.boundary = b == "levelset" ? sm::SegmentOptions::Boundary::LevelSet : sm::SegmentOptions::Boundary::MinCut;
+      }
       else if (args[i] == "--field" && i + 1 < args.size()) {
         const std::string f = args[++i];
         if (f != "dominant" && f != "sum") throw UsageError("--field takes dominant or sum");
@@ -154,6 +171,35 @@ int run(const std::vector<std::string>& args) {
                   << ": " << g["triangles"] << " triangles, " << g["type"].get<std::string>() << "\n";
     }
     if (!glb.empty()) sm::saveGlbFile(sm::segmentationPreview(character, seg), glb);
+    return 0;
+  }
+  if (cmd == "param") {
+    bool json = false, single = false;
+    std::string file, spheres;
+    for (std::size_t i = 1; i < args.size(); ++i) {
+      if (args[i] == "--json") json = true;
+      else if (args[i] == "--single-sphere") single = true;
+      else if (args[i] == "--spheres" && i + 1 < args.size()) spheres = args[++i];
+      else if (file.empty() && args[i].rfind("--", 0) != 0) file = args[i];
+      else throw UsageError("param takes one FILE, --single-sphere, --json and --spheres OUT.glb (" + std::string(kUsage) + ")");
+    }
+    if (file.empty()) throw UsageError("param needs a FILE (" + std::string(kUsage) + ")");
+    const sm::Character character = loadArgument(file);
+    sm::SphereParamOptions po;
+    const sm::SphereParameterization p =
+        single ? sm::parameterizeSingleSphere(character, po)
+               : sm::parameterizeHierarchical(character, sm::segmentCharacter(character), po);
+    const nlohmann::json j = sm::sphereParameterizationToJson(p, character.skeleton);
+    if (json) {
+      std::cout << j.dump() << "\n";
+    } else {
+      std::cout << character.name << " (" << j["mode"].get<std::string>() << "): " << p.spheres.size()
+                << " spheres, " << p.totals.inverted << " inverted, area within 2: " << p.totals.areaWithin2
+                << ", within 1: " << p.totals.areaWithin1 << ", median |area|: " << p.totals.areaMedianAbs
+                << ", mean |angle|: " << p.totals.angleMeanAbs << ", " << p.seconds << " s ("
+                << p.trianglesPerSecond << " triangles/s)\n";
+    }
+    if (!spheres.empty()) sm::writeFileBytes(sm::spheresGlb(p, character.skeleton), spheres);
     return 0;
   }
   if (cmd == "bench") return smcli::bench({args.begin() + 1, args.end()});

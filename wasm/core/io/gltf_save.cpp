@@ -8,61 +8,11 @@
 #include <tuple>
 
 #include "common/error.h"
+#include "io/gltf_buffer_writer.h"
 #include "io/tinygltf_config.h"
 
 namespace sm {
 namespace {
-
-// Appends typed data to the one binary buffer and makes bufferViews and accessors for it.
-class BufferWriter {
- public:
-  explicit BufferWriter(tinygltf::Model& model) : model_(model) {
-    model_.buffers.emplace_back();
-  }
-
-  int view(const void* data, std::size_t bytes, int target) {
-    auto& buf = model_.buffers[0].data;
-    while (buf.size() % 4) buf.push_back(0);
-    tinygltf::BufferView v;
-    v.buffer = 0;
-    v.byteOffset = buf.size();
-    v.byteLength = bytes;
-    if (target) v.target = target;
-    const auto* p = static_cast<const unsigned char*>(data);
-    buf.insert(buf.end(), p, p + bytes);
-    model_.bufferViews.push_back(v);
-    return static_cast<int>(model_.bufferViews.size()) - 1;
-  }
-
-  template <typename T>
-  int accessor(const std::vector<T>& values, int componentType, int type, int components,
-               int target, bool minMax, bool normalized = false) {
-    tinygltf::Accessor a;
-    a.bufferView = view(values.data(), values.size() * sizeof(T), target);
-    a.componentType = componentType;
-    a.type = type;
-    a.count = values.size() / components;
-    a.normalized = normalized;
-    if (minMax && a.count > 0) {
-      a.minValues.assign(components, 0);
-      a.maxValues.assign(components, 0);
-      for (int c = 0; c < components; ++c) {
-        double lo = values[c], hi = values[c];
-        for (std::size_t i = 0; i < a.count; ++i) {
-          lo = std::min(lo, double(values[i * components + c]));
-          hi = std::max(hi, double(values[i * components + c]));
-        }
-        a.minValues[c] = lo;
-        a.maxValues[c] = hi;
-      }
-    }
-    model_.accessors.push_back(a);
-    return static_cast<int>(model_.accessors.size()) - 1;
-  }
-
- private:
-  tinygltf::Model& model_;
-};
 
 constexpr int kArrayBuffer = TINYGLTF_TARGET_ARRAY_BUFFER;
 constexpr int kElementArrayBuffer = TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER;
@@ -81,7 +31,7 @@ Eigen::Index colorKey(const Vec4f& c) {
 }
 
 // Writes `mesh` as a glTF mesh with one primitive per material; with `skin`, JOINTS/WEIGHTS.
-int writeMesh(tinygltf::Model& model, BufferWriter& writer, const Mesh& mesh, const std::string& name,
+int writeMesh(tinygltf::Model& model, GltfBufferWriter& writer, const Mesh& mesh, const std::string& name,
               const SkinWeights* skin) {
   tinygltf::Mesh out;
   out.name = name;
@@ -180,7 +130,7 @@ void writeNodeTransform(const Transform& t, tinygltf::Node& n) {
   if (!t.scale.isOnes(0)) n.scale = {t.scale.x(), t.scale.y(), t.scale.z()};
 }
 
-void writeMaterials(tinygltf::Model& model, BufferWriter& writer, const Character& c) {
+void writeMaterials(tinygltf::Model& model, GltfBufferWriter& writer, const Character& c) {
   for (const Image& img : c.images) {
     tinygltf::Image out;
     out.name = img.name;
@@ -222,7 +172,7 @@ void writeMaterials(tinygltf::Model& model, BufferWriter& writer, const Characte
   if (unlit) model.extensionsUsed.push_back("KHR_materials_unlit");
 }
 
-void writeAnimations(tinygltf::Model& model, BufferWriter& writer, const Character& c) {
+void writeAnimations(tinygltf::Model& model, GltfBufferWriter& writer, const Character& c) {
   for (const Clip& clip : c.clips) {
     tinygltf::Animation anim;
     anim.name = clip.name;
@@ -254,7 +204,7 @@ std::vector<uint8_t> saveGlb(const Character& c, const SaveOptions& options) {
   tinygltf::Model model;
   model.asset.version = "2.0";
   model.asset.generator = options.generator;
-  BufferWriter writer(model);
+  GltfBufferWriter writer(model);
 
   // Kept nodes, same indices as Skeleton::nodes.
   const Skeleton& sk = c.skeleton;
@@ -306,16 +256,22 @@ std::vector<uint8_t> saveGlb(const Character& c, const SaveOptions& options) {
   model.defaultScene = 0;
   model.buffers[0].name = "";
 
+  return writeGlbBytes(model, c.name);
+}
+
+std::vector<uint8_t> writeGlbBytes(tinygltf::Model& model, const std::string& what) {
   tinygltf::TinyGLTF gltf;
   std::ostringstream os;
-  if (!gltf.WriteGltfSceneToStream(&model, os, false, true))
-    throw InputError("cannot write GLB for " + c.name);
+  if (!gltf.WriteGltfSceneToStream(&model, os, false, true)) throw InputError("cannot write GLB for " + what);
   const std::string s = os.str();
   return std::vector<uint8_t>(s.begin(), s.end());
 }
 
 void saveGlbFile(const Character& c, const std::string& path, const SaveOptions& options) {
-  const std::vector<uint8_t> bytes = saveGlb(c, options);
+  writeFileBytes(saveGlb(c, options), path);
+}
+
+void writeFileBytes(const std::vector<uint8_t>& bytes, const std::string& path) {
   std::ofstream out(path, std::ios::binary);
   if (!out) throw InputError("cannot write " + path);
   out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));

@@ -26,4 +26,7 @@ std::vector<uint8_t> saveGlb(const Character& character, const SaveOptions& opti
 void saveGlbFile(const Character& character, const std::string& path,
                  const SaveOptions& options = {});
 
+/// Writes bytes to a file; throws InputError naming the path if it cannot be written.
+void writeFileBytes(const std::vector<uint8_t>& bytes, const std::string& path);
+
 }  // namespace sm

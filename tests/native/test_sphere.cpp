@@ -1,0 +1,242 @@
+// Stage 2, hierarchical spherical parameterization: the reference's formulas on hand-computed
+// values, the pieces (kernel membership, cone projection, collapse/split round trip), and the
+// bijectivity invariant on real characters with a check after every insertion and sweep.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <set>
+
+#include "builtin/builtin.h"
+#include "common/error.h"
+#include "io/gltf_load.h"
+#include "mesh/predicates.h"
+#include "segment/segment.h"
+#include "sphere/base_shape.h"
+#include "sphere/decimate.h"
+#include "sphere/kernel_search.h"
+#include "sphere/parameterize.h"
+#include "sphere/segment_sphere_mesh.h"
+#include "sphere/sphere_check.h"
+#include "sphere/sphere_json.h"
+#include "sphere/spherical_geometry.h"
+#include "test_support.h"
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+const sm::Vec3 X = sm::Vec3::UnitX(), Y = sm::Vec3::UnitY(), Z = sm::Vec3::UnitZ();
+
+TEST(SphereFormulas, SphericalMeasuresOfTheOctant) {
+  EXPECT_NEAR(sm::sphericalArea(X, Y, Z), kPi / 2, 1e-15);  // an eighth of 4π
+  EXPECT_NEAR(sm::sphericalCornerAngle(X, Y, Z), kPi / 2, 1e-15);
+  EXPECT_NEAR(sm::planarCornerAngle(X, Y, Z), kPi / 3, 1e-15);  // the chord triangle is equilateral
+  EXPECT_NEAR(sm::arcLength(X, Y), kPi / 2, 1e-15);
+  EXPECT_NEAR(sm::planarArea(X, Y, Z), std::sqrt(3.0) / 2, 1e-15);
+}
+
+TEST(SphereFormulas, AspectRatioIsOneForEquilateral) {
+  EXPECT_NEAR(sm::aspectRatio(X, Y, Z), 1.0, 1e-14);
+  // Right isosceles: R = √2/2, r = (2 − √2)/2, R/(2r) = 1.2071…
+  EXPECT_NEAR(sm::aspectRatio(sm::Vec3(0, 0, 0), sm::Vec3(1, 0, 0), sm::Vec3(0, 1, 0)),
+              (std::sqrt(2.0) / 2) / (2 - std::sqrt(2.0)), 1e-14);
+  EXPECT_TRUE(std::isinf(sm::aspectRatio(sm::Vec3(0, 0, 0), sm::Vec3(1, 0, 0), sm::Vec3(2, 0, 0))));
+}
+
+TEST(SphereFormulas, Eq51CollapseCost) {
+  EXPECT_DOUBLE_EQ(sm::collapseCost(6.0, 0.5, 1e-3), 12.0);
+  EXPECT_DOUBLE_EQ(sm::collapseCost(6.0, -0.5, 1e-3), 12.0);  // by magnitude
+  EXPECT_DOUBLE_EQ(sm::collapseCost(6.0, 0.0, 1e-3), 6000.0);  // floored
+  EXPECT_NEAR(sm::angleDefect(2 * kPi - 0.25), 0.25, 1e-15);
+}
+
+TEST(SphereFormulas, Eq52InsertionDistortion) {
+  // A = (1, 2), A_s = (1, 1), AR = (1, 2): k = 3/2, balances 1.5 + 1/1.5 and 0.75 + 1/0.75,
+  // d = 13/6 · 1 + 25/12 · 2⁴ = 213/6.
+  const double a[] = {1, 2}, as[] = {1, 1}, ar[] = {1, 2};
+  EXPECT_NEAR(sm::insertionDistortion(a, as, ar, 2, 1, 4, 0), 213.0 / 6, 1e-12);
+  // With a given k = 1: (1 + 1) · 1 + (0.5 + 2) · 16.
+  EXPECT_NEAR(sm::insertionDistortion(a, as, ar, 2, 1, 4, 0, 1.0), 2 + 2.5 * 16, 1e-12);
+  // θ1 = 2, θ2 = 0: squares of the balances.
+  EXPECT_NEAR(sm::insertionDistortion(a, as, ar, 2, 2, 0, 0), std::pow(13.0 / 6, 2) + std::pow(25.0 / 12, 2), 1e-12);
+}
+
+TEST(SphereFormulas, Eq53AndEq71AndEq72) {
+  const double d[] = {0.1, 0.2, 0.2};
+  EXPECT_NEAR(sm::arcMeanSquaredError(d, 3), 0.03, 1e-15);
+  EXPECT_NEAR(sm::angleDistortion(kPi / 2, kPi / 4), std::log(2.0), 1e-15);
+  EXPECT_NEAR(sm::areaDistortion(1, 4, 1, 2), std::log(0.5), 1e-15);
+  EXPECT_NEAR(sm::areaDistortion(2, 8, 3, 12), 0.0, 1e-15);
+}
+
+// An octahedron: the north pole's kernel is the open quarter-sphere square of its four
+// equator neighbours.
+TEST(SphereKernel, MembershipIsTheOpenSphericalPolygon) {
+  // Vertices: 0 north, 1..4 equator (+x, +y, −x, −y), 5 south. Counter-clockwise from outside.
+  std::vector<std::array<int, 3>> tris = {{0, 1, 2}, {0, 2, 3}, {0, 3, 4}, {0, 4, 1},
+                                          {5, 2, 1}, {5, 3, 2}, {5, 4, 3}, {5, 1, 4}};
+  sm::ProgressiveMesh mesh(6, tris);
+  EXPECT_TRUE(mesh.validate().empty());
+  std::vector<sm::Vec3> sphere = {Z, X, Y, -X, -Y, -Z};
+  std::vector<sm::Vec3> position = sphere;
+  sm::KernelSearchOptions o;
+  o.margin = 0;
+  sm::KernelSearch search(mesh, position, sphere, o);
+  search.setVertex(0);
+  EXPECT_LT(search.distortion(Z), INFINITY);
+  EXPECT_LT(search.distortion(sm::Vec3(0.5, 0.5, 0.1).normalized()), INFINITY);   // inside, near the equator
+  EXPECT_EQ(search.distortion(sm::Vec3(0.5, 0.5, -0.1).normalized()), INFINITY);  // below the equator
+  EXPECT_EQ(search.distortion(sm::Vec3(1, 0, 0)), INFINITY);                      // on the border: not open
+  // The best kernel point of the north pole's own triangles is the pole (by symmetry), refined.
+  std::vector<std::array<sm::Vec3, 3>> star;
+  for (int t = 0; t < 4; ++t) star.push_back({sphere[tris[t][0]], sphere[tris[t][1]], sphere[tris[t][2]]});
+  sm::Vec3 best;
+  double cost;
+  ASSERT_TRUE(search.best(star, nullptr, best, cost));
+  EXPECT_GT(best.dot(Z), 0.99);
+}
+
+TEST(SphereCone, MaximalVolumeConeCarriesTheLoopByArcLength) {
+  // A regular hexagon in the plane z = 5, counter-clockwise around +z: the segment is above.
+  std::vector<sm::Vec3> loop;
+  for (int i = 0; i < 6; ++i) loop.emplace_back(std::cos(i * kPi / 3), std::sin(i * kPi / 3), 5.0);
+  const sm::InscribedCone cone = sm::inscribedCone(loop);
+  EXPECT_NEAR(cone.axis.dot(Z), 1.0, 1e-12);
+  // Volume π r² h / 3 with r² = h (2 − h) is largest at h = 4/3: the base circle at z = −1/3.
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_NEAR(cone.circle[i].z(), -1.0 / 3, 1e-12);
+    EXPECT_NEAR(std::hypot(cone.circle[i].x(), cone.circle[i].y()), std::sqrt(8.0) / 3, 1e-12);
+    const double azimuth = std::atan2(cone.circle[i].y(), cone.circle[i].x());
+    EXPECT_NEAR(std::remainder(azimuth - i * kPi / 3, 2 * kPi), 0.0, 1e-12) << i;  // equal edges, first at its own azimuth
+  }
+  // A loop turning the other way puts the cone axis down.
+  std::vector<sm::Vec3> reversed(loop.rbegin(), loop.rend());
+  EXPECT_NEAR(sm::inscribedCone(reversed).axis.dot(Z), -1.0, 1e-12);
+}
+
+// Decimating a real closed mesh to a tetrahedron and splitting back restores it slot by slot.
+TEST(SphereProgressiveMesh, CollapseSplitRoundTripRestoresTheExactMesh) {
+  const sm::Character c = sm::builtinCharacters().front().make();
+  sm::SegmentSphere sphere = sm::buildWholeSphereMesh(c.mesh, c.skeleton.mainRoot());
+  sm::ProgressiveMesh mesh(static_cast<int>(sphere.vertexSource.size()), sphere.triangles);
+  ASSERT_TRUE(mesh.validate().empty());
+  sm::decimateToBaseShape(sphere, mesh);
+  EXPECT_EQ(mesh.activeVertices(), 4);
+  EXPECT_EQ(mesh.activeTriangles(), 4);
+  EXPECT_TRUE(mesh.validate().empty());
+  EXPECT_EQ(static_cast<int>(sphere.collapses.size()), c.mesh.vertexCount() - 4);
+  int splits = 0;
+  while (mesh.splitsLeft() > 0) {
+    mesh.splitLast();
+    if (++splits % 500 == 0) {
+      const auto problems = mesh.validate();
+      ASSERT_TRUE(problems.empty()) << problems.front();
+    }
+  }
+  EXPECT_TRUE(mesh.validate().empty());
+  EXPECT_EQ(mesh.triangles(), c.mesh.triangles);
+  EXPECT_EQ(mesh.activeVertices(), c.mesh.vertexCount());
+}
+
+TEST(SphereProgressiveMesh, LinkConditionRefusesTheTetrahedron) {
+  sm::ProgressiveMesh tet(4, {{0, 1, 2}, {0, 2, 3}, {0, 3, 1}, {1, 3, 2}});
+  EXPECT_TRUE(tet.validate().empty());
+  EXPECT_FALSE(tet.isCollapseOk(0, 1));  // would leave three vertices
+  sm::ProgressiveMesh octa(6, {{0, 1, 2}, {0, 2, 3}, {0, 3, 4}, {0, 4, 1}, {5, 2, 1}, {5, 3, 2}, {5, 4, 3}, {5, 1, 4}});
+  EXPECT_TRUE(octa.isCollapseOk(0, 1));
+  EXPECT_FALSE(octa.isCollapseOk(0, 5));  // not an edge
+}
+
+// Every invariant of a hierarchical parameterization, with bijectivity checked after every
+// insertion and optimization sweep.
+void expectBijectiveSpheres(const sm::Character& c) {
+  const sm::Segmentation seg = sm::segmentCharacter(c);
+  sm::SphereParamOptions options;
+  options.embed.checkEveryStep = true;
+  const sm::SphereParameterization p = sm::parameterizeHierarchical(c, seg, options);
+  ASSERT_EQ(p.spheres.size(), seg.segments.size());
+  EXPECT_EQ(p.totals.inverted, 0) << c.name;
+  std::vector<int> covered(p.mesh.triangleCount(), 0);
+  for (const sm::SegmentSphere& s : p.spheres) {
+    EXPECT_EQ(sm::countInverted(s), 0) << c.name << " " << c.skeleton.jointName(s.joint);
+    EXPECT_NEAR(sm::coverage(s), 1.0, 1e-9) << c.name << " " << c.skeleton.jointName(s.joint);
+    for (const sm::Vec3& x : s.sphere) EXPECT_NEAR(x.norm(), 1.0, 1e-12);
+    for (std::size_t t = 0; t < s.triangles.size(); ++t)
+      if (s.triangleRole[t] == sm::SegmentSphere::TriangleRole::Own) {
+        ++covered[s.triangleSource[t]];
+        // Own triangles are the mesh's, corner for corner.
+        for (int k = 0; k < 3; ++k) EXPECT_EQ(s.vertexSource[s.triangles[t][k]], p.mesh.triangles[s.triangleSource[t]][k]);
+      }
+    if (s.segment == 0) continue;
+    // The parent loop stays on the cone's base circle, 1/3 below the centre opposite the cap.
+    const sm::Vec3 axis = -s.sphere[s.cap];
+    for (int v : s.parentLoop) EXPECT_NEAR(axis.dot(s.sphere[v]), -1.0 / 3, 1e-9);
+    EXPECT_EQ(s.vertexRole[s.representative], sm::SegmentSphere::VertexRole::Own);
+  }
+  for (int t = 0; t < p.mesh.triangleCount(); ++t) ASSERT_EQ(covered[t], 1) << "triangle " << t;
+  const nlohmann::json j = sm::sphereParameterizationToJson(p, c.skeleton);
+  for (const char* key : {"mode", "spheres", "inverted", "area_within_2", "area_within_1", "area_median_abs",
+                          "angle_mean_abs", "seconds", "triangles_per_second"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  for (const char* key : {"joint", "vertices", "triangles", "inverted", "area_within_2", "angle_mean_abs"})
+    EXPECT_TRUE(j["spheres"][0].contains(key)) << key;
+  testing::Test::RecordProperty("area_within_2", std::to_string(p.totals.areaWithin2));
+}
+
+class SphereCorpus : public testing::TestWithParam<const char*> {};
+
+TEST_P(SphereCorpus, HierarchicalSpheresAreBijective) {
+  const std::string path = smtest::corpusFile(GetParam());
+  SM_REQUIRE_CORPUS(path);
+  expectBijectiveSpheres(sm::loadGltfFile(path));
+}
+
+INSTANTIATE_TEST_SUITE_P(Sphere, SphereCorpus,
+                         testing::Values("fox.glb", "cesium_man.glb", "horse.glb", "deer.glb", "alpaca.glb", "husky.glb"),
+                         [](const auto& info) {
+                           std::string n = info.param;
+                           return n.substr(0, n.find('.'));
+                         });
+
+TEST(SphereBuiltin, HierarchicalSpheresAreBijective) {
+  for (const sm::BuiltinInfo& b : sm::builtinCharacters()) {
+    SCOPED_TRACE(b.id);
+    expectBijectiveSpheres(b.make());
+  }
+}
+
+// The single-sphere baseline runs the same embedding on the whole mesh; the hierarchy keeps
+// far more triangles within the area bound on the same character.
+TEST(SphereSingle, BaselineIsBijectiveAndTheHierarchyBeatsIt) {
+  const std::string path = smtest::corpusFile("fox.glb");
+  SM_REQUIRE_CORPUS(path);
+  const sm::Character c = sm::loadGltfFile(path);
+  sm::SphereParamOptions options;
+  options.embed.checkEveryStep = true;
+  const sm::SphereParameterization single = sm::parameterizeSingleSphere(c, options);
+  ASSERT_EQ(single.spheres.size(), 1u);
+  EXPECT_EQ(single.totals.inverted, 0);
+  EXPECT_NEAR(sm::coverage(single.spheres[0]), 1.0, 1e-9);
+  EXPECT_EQ(single.totals.ownTriangles, c.mesh.triangleCount());
+  const sm::SphereParameterization hier = sm::parameterizeHierarchical(c, sm::segmentCharacter(c), options);
+  EXPECT_GT(hier.totals.areaWithin2, single.totals.areaWithin2);
+}
+
+TEST(SphereErrors, SingleSphereRefusesAMultiPieceCharacter) {
+  const std::string path = smtest::corpusFile("spider.glb");
+  SM_REQUIRE_CORPUS(path);
+  EXPECT_THROW(sm::parameterizeSingleSphere(sm::loadGltfFile(path)), sm::InputError);
+}
+
+TEST(SphereErrors, OptionsOutOfRangeNameTheOption) {
+  sm::SphereParamOptions o;
+  o.embed.optimizeRatio = 1.0;
+  try {
+    o.validate();
+    FAIL();
+  } catch (const sm::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("ratio"), std::string::npos);
+  }
+}
+
+}  // namespace

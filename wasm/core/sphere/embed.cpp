@@ -1,0 +1,158 @@
+#include "sphere/embed.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "common/error.h"
+#include "mesh/predicates.h"
+#include "sphere/sphere_check.h"
+#include "sphere/spherical_geometry.h"
+
+namespace sm {
+namespace {
+
+// The open half-planes at v2 in which v1 = normalize(v2 + ε·d) keeps the two new triangles on
+// the edge (v1, v2) counter-clockwise: d · n > 0 for each returned n (tangent at v2). Also the
+// shortest arc from v2 to a neighbour.
+Vec3 wedgeDirection(const SegmentSphere& s, const ProgressiveMesh& mesh, int v1, int v2, double& shortest) {
+  const Vec3 c = s.sphere[v2];
+  Vec3 d = Vec3::Zero();
+  shortest = std::numeric_limits<double>::infinity();
+  for (const int* t = mesh.vertexTrianglesBegin(v1); t != mesh.vertexTrianglesEnd(v1); ++t) {
+    const auto& tri = mesh.triangle(*t);
+    const int k = tri[0] == v1 ? 0 : tri[1] == v1 ? 1 : 2;
+    const int p = tri[(k + 1) % 3], q = tri[(k + 2) % 3];
+    const Vec3 P = p == v2 ? c : s.sphere[p], Q = q == v2 ? c : s.sphere[q];
+    if (p != v2) shortest = std::min(shortest, arcLength(c, P));
+    if (q != v2) shortest = std::min(shortest, arcLength(c, Q));
+    if (p == v2 || q == v2) {
+      Vec3 n = P.cross(Q);  // det(d, P, Q) = d · (P × Q) > 0
+      n -= n.dot(c) * c;    // in the tangent plane at v2
+      if (n.norm() > 0) d += n.normalized();
+    }
+  }
+  return d.norm() > 0 ? Vec3(d.normalized()) : Vec3::Zero();
+}
+
+// Places v1 next to v2 along the wedge direction (see embed.h): first the largest step that
+// keeps the kernel margin, else (counted as a fallback) the largest that keeps the exact sign.
+// Returns 0 if placed with the margin, 1 if without, -1 if not at all.
+int placeNextTo(SegmentSphere& s, const ProgressiveMesh& mesh, int v1, int v2, KernelSearch& search) {
+  double shortest = 0;
+  const Vec3 d = wedgeDirection(s, mesh, v1, v2, shortest);
+  if (d.norm() == 0 || !(shortest > 0)) return -1;
+  const Vec3 c = s.sphere[v2];
+  search.setVertex(v1);
+  const double margin = search.margin();
+  int result = -1;
+  // Margins decreasing by 100 down to the exact sign alone: the best-shaped placement that works.
+  for (int pass = 0; result < 0; ++pass) {
+    const double m = pass < 6 ? margin * std::pow(1e-2, pass) : 0;
+    search.setMargin(m);
+    double best = std::numeric_limits<double>::infinity();
+    for (double eps = 0.5 * shortest; eps > 1e-15; eps *= 0.5) {
+      const Vec3 x = (c + eps * d).normalized();
+      const double cost = search.distortion(x);
+      if (cost < best) {
+        best = cost;
+        s.sphere[v1] = x;
+        result = pass == 0 ? 0 : 1;
+      } else if (result >= 0) {
+        break;  // past the best step
+      }
+    }
+    if (m == 0) break;
+  }
+  search.setMargin(margin);
+  return result;
+}
+
+// After a split placed next to v2: v1 and v2 (and their neighbours) re-placed a few rounds, so
+// that v2 moves aside and opens v1's kernel instead of leaving a cluster of small triangles.
+void relaxPair(SegmentSphere& s, const ProgressiveMesh& mesh, KernelSearch& search, int v1, int v2,
+               std::vector<std::array<Vec3, 3>>& scratch, std::vector<int>& ring) {
+  using VR = SegmentSphere::VertexRole;
+  auto movable = [&](int v) { return s.vertexRole[v] == VR::Own || s.vertexRole[v] == VR::ChildRepresentative; };
+  for (int round = 0; round < 3; ++round) {
+    for (int v : {v2, v1})
+      if (movable(v)) optimizeVertex(s, mesh, search, v, scratch);
+    for (int c : {v1, v2}) {
+      mesh.ring(c, ring);
+      for (int w : ring)
+        if (movable(w)) optimizeVertex(s, mesh, search, w, scratch);
+    }
+  }
+}
+
+// 3D area per unit sphere area over the active non-cap triangles.
+double sphereAreaScale(const SegmentSphere& s, const ProgressiveMesh& mesh) {
+  double area3d = 0, areaS = 0;
+  for (int t = 0; t < mesh.triangleSlots(); ++t) {
+    if (!mesh.isTriangleActive(t) || s.triangleRole[t] == SegmentSphere::TriangleRole::Cap) continue;
+    const auto& tri = mesh.triangle(t);
+    area3d += planarArea(s.position[tri[0]], s.position[tri[1]], s.position[tri[2]]);
+    areaS += sphericalArea(s.sphere[tri[0]], s.sphere[tri[1]], s.sphere[tri[2]]);
+  }
+  return areaS > 0 ? area3d / areaS : 0;
+}
+
+}  // namespace
+
+void embedProgressively(SegmentSphere& sphere, ProgressiveMesh& mesh, const EmbedOptions& options,
+                        const std::function<void(double)>& progress) {
+  KernelSearch search(mesh, sphere.position, sphere.sphere, options.kernel);
+  std::function<void()> check;
+  const bool checkAll = options.checkEveryStep;
+  if (checkAll) check = [&] { requireBijective(sphere, &mesh, "after an optimization sweep"); };
+  const int total = mesh.splitsLeft();
+  double nextOptimize = options.optimizeStart;
+  std::vector<std::array<Vec3, 3>> samples;
+  std::vector<int> ring;
+  int inserted = 0;
+  while (mesh.splitsLeft() > 0) {
+    const CollapseRecord r = mesh.splitLast();
+    const int v1 = r.from, v2 = r.to;
+    // v1 takes over these triangles from v2: sample them as they were (v1's corner at v2).
+    samples.clear();
+    const auto& changed = mesh.changedSlots();
+    for (int i = r.changedBegin; i < r.changedEnd; ++i) {
+      const auto& tri = mesh.triangle(changed[i]);
+      std::array<Vec3, 3> s;
+      for (int k = 0; k < 3; ++k) s[k] = sphere.sphere[tri[k] == v1 ? v2 : tri[k]];
+      samples.push_back(s);
+    }
+    if (options.areaScale == EmbedOptions::AreaScale::Sphere && (inserted % 32) == 0)
+      search.setAreaScale(sphereAreaScale(sphere, mesh));
+    search.setVertex(v1);
+    Vec3 x;
+    double cost;
+    if (search.best(samples, nullptr, x, cost)) {
+      sphere.sphere[v1] = x;
+    } else {
+      const int placed = placeNextTo(sphere, mesh, v1, v2, search);
+      sphere.figures.fallbackInsertions += placed == 1;
+      if (placed >= 0) relaxPair(sphere, mesh, search, v1, v2, samples, ring);
+      if (placed < 0)
+        throw InvariantError("no valid position for vertex " + std::to_string(v1) + " next to " + std::to_string(v2) +
+                             " on the sphere of segment " + std::to_string(sphere.segment));
+    }
+    if (checkAll) requireBijective(sphere, &mesh, "after an insertion");
+    ++inserted;
+    if (mesh.activeVertices() >= nextOptimize && mesh.splitsLeft() > 0) {
+      if (options.areaScale == EmbedOptions::AreaScale::Sphere) search.setAreaScale(sphereAreaScale(sphere, mesh));
+      search.setShape(options.optimizeShape);
+      optimizeVertexDistribution(sphere, mesh, search, options.amse, check);
+      search.setShape(options.kernel.shape);
+      while (nextOptimize <= mesh.activeVertices()) nextOptimize *= options.optimizeRatio;
+    }
+    if (progress && (inserted & 255) == 0) progress(double(inserted) / total);
+  }
+  if (options.areaScale == EmbedOptions::AreaScale::Sphere) search.setAreaScale(sphereAreaScale(sphere, mesh));
+  AmseOptions last = options.amse;
+  last.maxSweeps = options.finalSweeps;
+  search.setShape(options.optimizeShape);
+  optimizeVertexDistribution(sphere, mesh, search, last, check);
+}
+
+}  // namespace sm

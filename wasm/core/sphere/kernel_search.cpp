@@ -1,0 +1,139 @@
+#include "sphere/kernel_search.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "mesh/predicates.h"
+#include "sphere/spherical_geometry.h"
+
+namespace sm {
+
+namespace {
+// 3D areas are floored at this share of the 1-ring mean in Eq. 5.2: a (nearly) degenerate 3D
+// triangle would otherwise pull its spherical triangle, and the vertex with it, towards a point.
+constexpr double kAreaFloor = 1e-2;
+}  // namespace
+
+KernelSearch::KernelSearch(const ProgressiveMesh& mesh, const std::vector<Vec3>& position,
+                           std::vector<Vec3>& sphere, const KernelSearchOptions& options)
+    : mesh_(mesh), position_(position), sphere_(sphere), options_(options), margin_(options.margin),
+      floor_(options.margin) {}
+
+void KernelSearch::setVertex(int v, bool placed) {
+  vertex_ = v;
+  corners_.clear();
+  area3d_.clear();
+  inverseEdges_.clear();
+  double sum = 0;
+  for (const int* t = mesh_.vertexTrianglesBegin(v); t != mesh_.vertexTrianglesEnd(v); ++t) {
+    const auto& tri = mesh_.triangle(*t);
+    const int k = tri[0] == v ? 0 : tri[1] == v ? 1 : 2;
+    const int p = tri[(k + 1) % 3], q = tri[(k + 2) % 3];
+    corners_.push_back({p, q});
+    area3d_.push_back(planarArea(position_[v], position_[p], position_[q]));
+    // 3D triangle (v, p, q) in a frame of its plane: columns (p − v, q − v) as 2D vectors.
+    const Vec3 e1 = position_[p] - position_[v], e2 = position_[q] - position_[v];
+    const double l1 = e1.norm();
+    Eigen::Matrix2d E = Eigen::Matrix2d::Identity();
+    if (l1 > 0) {
+      const Vec3 u = e1 / l1;
+      const Vec3 n = e1.cross(e2);
+      const Vec3 w = n.norm() > 0 ? Vec3(n.normalized().cross(u)) : u.unitOrthogonal();
+      E << l1, e2.dot(u), 0, e2.dot(w);
+    }
+    inverseEdges_.push_back(std::abs(E.determinant()) > 0 ? Eigen::Matrix2d(E.inverse()) : Eigen::Matrix2d::Identity());
+    sum += area3d_.back();
+  }
+  // A 3D triangle of zero area (possible in real meshes) must not make Eq. 5.2 infinite.
+  areaFloor3d_ = kAreaFloor * sum / std::max<std::size_t>(1, corners_.size()) + 1e-300;
+  for (double& a : area3d_) a = std::max(a, areaFloor3d_);
+  areaS_.resize(corners_.size());
+  aspect_.resize(corners_.size());
+  floor_ = margin_;
+  if (placed && margin_ > 0) {
+    const Vec3& x = sphere_[v];
+    for (const auto& [p, q] : corners_) {
+      const Vec3 &P = sphere_[p], &Q = sphere_[q];
+      const double l2 = std::max({(x - P).squaredNorm(), (x - Q).squaredNorm(), (P - Q).squaredNorm()});
+      floor_ = std::min(floor_, l2 > 0 ? x.dot(P.cross(Q)) / l2 : 0.0);
+    }
+    floor_ = std::max(floor_, 0.0);
+  }
+}
+
+double KernelSearch::distortion(const Vec3& x) {
+  const int n = static_cast<int>(corners_.size());
+  for (int i = 0; i < n; ++i) {
+    const Vec3& p = sphere_[corners_[i][0]];
+    const Vec3& q = sphere_[corners_[i][1]];
+    if (orientSphere(x, p, q) <= 0) return std::numeric_limits<double>::infinity();
+    if (floor_ > 0) {  // keep triangles away from degenerate: det >= margin · (longest chord)²
+      const double l2 = std::max({(x - p).squaredNorm(), (x - q).squaredNorm(), (p - q).squaredNorm()});
+      if (x.dot(p.cross(q)) < floor_ * l2) return std::numeric_limits<double>::infinity();
+    }
+    areaS_[i] = std::max(sphericalArea(x, p, q), 1e-300);
+    if (options_.shape == KernelSearchOptions::Shape::SphereAspect) {
+      aspect_[i] = std::min(aspectRatio(x, p, q), 1e12);
+    } else {
+      // The chord triangle (x, p, q) in a frame of its plane, mapped from the 3D one.
+      const Vec3 e1 = p - x, e2 = q - x;
+      const double l1 = e1.norm();
+      const Vec3 u = e1 / l1;
+      const Vec3 w = e1.cross(e2).normalized().cross(u);
+      Eigen::Matrix2d S;
+      S << l1, e2.dot(u), 0, e2.dot(w);
+      const Eigen::Matrix2d J = S * inverseEdges_[i];
+      const double det = std::abs(J.determinant());
+      aspect_[i] = det > 0 ? std::min(J.squaredNorm() / (2 * det), 1e12) : 1e12;
+    }
+  }
+  return insertionDistortion(area3d_.data(), areaS_.data(), aspect_.data(), n, options_.theta1,
+                             options_.theta2, 0.0, areaScale_);
+}
+
+bool KernelSearch::best(const std::vector<std::array<Vec3, 3>>& triangles, const Vec3* current, Vec3& out,
+                        double& cost) {
+  const int n = options_.sampleDivisions;
+  cost = std::numeric_limits<double>::infinity();
+  if (current) {
+    cost = distortion(*current);
+    out = *current;
+  }
+  double spacing = 0;
+  for (const auto& tri : triangles) {
+    spacing += arcLength(tri[0], tri[1]) + arcLength(tri[1], tri[2]) + arcLength(tri[2], tri[0]);
+    for (int i = 0; i <= n; ++i)
+      for (int j = 0; i + j <= n; ++j) {
+        const int k = n - i - j;
+        if (i == 0 || j == 0 || k == 0) continue;  // interior samples only: an edge is a kernel border
+        const Vec3 x = (i * tri[0] + j * tri[1] + k * tri[2]).normalized();
+        const double c = distortion(x);
+        if (c < cost) cost = c, out = x;
+      }
+  }
+  if (!(cost < std::numeric_limits<double>::infinity())) return false;
+  // Pattern search in the tangent plane around the best point, steps halving.
+  double h = spacing / (3.0 * std::max<std::size_t>(1, triangles.size()) * n);
+  for (int step = 0; step < options_.refineSteps; ++step, h *= 0.5) {
+    bool improved = true;
+    for (int guard = 0; improved && guard < 8; ++guard) {
+      improved = false;
+      const Vec3 e1 = out.unitOrthogonal(), e2 = out.cross(e1);
+      for (int d = 0; d < 6; ++d) {
+        const double a = d * (std::numbers::pi / 3);
+        const Vec3 x = (out + h * (std::cos(a) * e1 + std::sin(a) * e2)).normalized();
+        const double c = distortion(x);
+        if (c < cost) {
+          cost = c;
+          out = x;
+          improved = true;
+        }
+      }
+    }
+  }
+  return true;
+}
+
+}  // namespace sm

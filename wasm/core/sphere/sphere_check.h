@@ -1,0 +1,23 @@
+// Bijectivity of a closed spherical mesh: every triangle strictly counter-clockwise (exact
+// predicate) and the triangles covering the sphere once (total spherical area 4π, not a
+// multiple). Together these make the embedding a bijection onto the sphere.
+#pragma once
+
+#include <string>
+
+#include "sphere/progressive_mesh.h"
+#include "sphere/sphere_param.h"
+
+namespace sm {
+
+/// Triangles of `sphere` (all of them, or only those active in `mesh`) that are not strictly
+/// counter-clockwise on the sphere. Cost: O(F).
+int countInverted(const SegmentSphere& sphere, const ProgressiveMesh* mesh = nullptr);
+
+/// Σ spherical areas / 4π over the same triangles (1 for a bijective embedding). Cost: O(F).
+double coverage(const SegmentSphere& sphere, const ProgressiveMesh* mesh = nullptr);
+
+/// Throws InvariantError naming `when` if the embedding is not bijective.
+void requireBijective(const SegmentSphere& sphere, const ProgressiveMesh* mesh, const std::string& when);
+
+}  // namespace sm

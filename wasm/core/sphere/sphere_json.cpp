@@ -1,0 +1,37 @@
+#include "sphere/sphere_json.h"
+
+namespace sm {
+
+nlohmann::json sphereParameterizationToJson(const SphereParameterization& p, const Skeleton& skeleton) {
+  nlohmann::json spheres = nlohmann::json::array();
+  for (const SegmentSphere& s : p.spheres) {
+    const SphereFigures& f = s.figures;
+    spheres.push_back({{"joint", skeleton.jointName(s.joint)},
+                       {"segment", s.segment},
+                       {"vertices", s.vertexSource.size()},
+                       {"triangles", s.triangles.size()},
+                       {"own_triangles", f.ownTriangles},
+                       {"inverted", f.inverted},
+                       {"area_within_2", f.areaWithin2},
+                       {"area_within_1", f.areaWithin1},
+                       {"area_median_abs", f.areaMedianAbs},
+                       {"angle_mean_abs", f.angleMeanAbs},
+                       {"fallback_insertions", f.fallbackInsertions},
+                       {"seconds", f.seconds}});
+  }
+  const SphereFigures& t = p.totals;
+  return {{"mode", p.mode == SphereParameterization::Mode::Hierarchical ? "hierarchical" : "single-sphere"},
+          {"spheres", spheres},
+          {"inverted", t.inverted},
+          {"area_within_2", t.areaWithin2},
+          {"area_within_1", t.areaWithin1},
+          {"area_median_abs", t.areaMedianAbs},
+          {"angle_mean_abs", t.angleMeanAbs},
+          {"fallback_insertions", t.fallbackInsertions},
+          {"chords_split", p.chordsSplit},
+          {"triangles", t.ownTriangles},
+          {"seconds", p.seconds},
+          {"triangles_per_second", p.trianglesPerSecond}};
+}
+
+}  // namespace sm

@@ -1,0 +1,69 @@
+#include "sphere/spherical_geometry.h"
+
+#include <cmath>
+#include <limits>
+
+namespace sm {
+
+double arcLength(const Vec3& a, const Vec3& b) { return std::atan2(a.cross(b).norm(), a.dot(b)); }
+
+double sphericalArea(const Vec3& a, const Vec3& b, const Vec3& c) {
+  const double det = std::abs(a.dot(b.cross(c)));
+  const double den = 1 + a.dot(b) + b.dot(c) + c.dot(a);
+  return 2 * std::atan2(det, den);
+}
+
+double sphericalCornerAngle(const Vec3& at, const Vec3& b, const Vec3& c) {
+  // Tangent directions of the two arcs at `at`: the components of b and c orthogonal to it.
+  const Vec3 tb = b - b.dot(at) * at, tc = c - c.dot(at) * at;
+  return std::atan2(tb.cross(tc).norm(), tb.dot(tc));
+}
+
+double planarArea(const Vec3& a, const Vec3& b, const Vec3& c) { return 0.5 * (b - a).cross(c - a).norm(); }
+
+double planarCornerAngle(const Vec3& at, const Vec3& b, const Vec3& c) {
+  const Vec3 u = b - at, w = c - at;
+  return std::atan2(u.cross(w).norm(), u.dot(w));
+}
+
+double aspectRatio(const Vec3& a, const Vec3& b, const Vec3& c) {
+  // R = abc / (4 area), r = area / s, so R / (2r) = abc·s / (8 area²), with 16 area² =
+  // (a+b+c)(−a+b+c)(a−b+c)(a+b−c) (Heron) — written without the area to stay exact at equality.
+  const double x = (b - c).norm(), y = (c - a).norm(), z = (a - b).norm();
+  const double p = (y + z - x) * (z + x - y) * (x + y - z);
+  if (!(p > 0)) return std::numeric_limits<double>::infinity();
+  return x * y * z / p;
+}
+
+double insertionDistortion(const double* area3d, const double* areaSphere, const double* aspect,
+                           int n, double theta1, double theta2, double areaFloor, double kGiven) {
+  double sum3d = 0, sumS = 0;
+  for (int i = 0; i < n; ++i) {
+    sum3d += std::max(area3d[i], areaFloor);
+    sumS += std::max(areaSphere[i], areaFloor);
+  }
+  const double k = kGiven > 0 ? kGiven : sum3d / sumS;
+  double d = 0;
+  for (int i = 0; i < n; ++i) {
+    const double r = k * std::max(areaSphere[i], areaFloor) / std::max(area3d[i], areaFloor);
+    const double balance = r + 1 / r;
+    d += (theta1 == 1 ? balance : std::pow(balance, theta1)) *
+         (theta2 == 4 ? (aspect[i] * aspect[i]) * (aspect[i] * aspect[i]) : std::pow(aspect[i], theta2));
+  }
+  return d;
+}
+
+double arcMeanSquaredError(const double* arcDisplacements, int n) {
+  if (n == 0) return 0;
+  double s = 0;
+  for (int i = 0; i < n; ++i) s += arcDisplacements[i] * arcDisplacements[i];
+  return s / n;
+}
+
+double angleDistortion(double sphereAngle, double angle3d) { return std::log(sphereAngle / angle3d); }
+
+double areaDistortion(double areaSphere, double totalAreaSphere, double area3d, double totalArea3d) {
+  return std::log((areaSphere / totalAreaSphere) / (area3d / totalArea3d));
+}
+
+}  // namespace sm
