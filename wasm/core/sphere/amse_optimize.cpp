@@ -24,12 +24,10 @@ double optimizeVertex(SegmentSphere& sphere, const ProgressiveMesh& mesh, Kernel
 
 int optimizeVertexDistribution(SegmentSphere& sphere, const ProgressiveMesh& mesh, KernelSearch& search,
                                const AmseOptions& options, const std::function<void()>& afterSweep) {
-  using VR = SegmentSphere::VertexRole;
   const int V = mesh.vertexSlots();
   std::vector<int> order;
   for (int v = 0; v < V; ++v)
-    if (mesh.isVertexActive(v) && (sphere.vertexRole[v] == VR::Own || sphere.vertexRole[v] == VR::ChildRepresentative))
-      order.push_back(v);
+    if (mesh.isVertexActive(v) && sphere.isMovable(v)) order.push_back(v);
   // Eq. 5.3 accumulated per vertex: Σ arc² of neighbour moves / degree.
   std::vector<double> amse(V, 0.0);
   std::vector<std::array<Vec3, 3>> star;

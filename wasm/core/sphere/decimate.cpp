@@ -16,9 +16,7 @@ double collapseCostOf(const ProgressiveMesh& mesh, const std::vector<Vec3>& posi
   double angleSum = 0, arSum = 0;
   bool flip = false;
   for (const int* t = mesh.vertexTrianglesBegin(from); t != mesh.vertexTrianglesEnd(from); ++t) {
-    const auto& tri = mesh.triangle(*t);
-    const int k = tri[0] == from ? 0 : tri[1] == from ? 1 : 2;
-    const int p = tri[(k + 1) % 3], q = tri[(k + 2) % 3];
+    const auto [p, q] = mesh.oppositeEdge(*t, from);
     angleSum += planarCornerAngle(position[from], position[p], position[q]);
     if (p == to || q == to) continue;  // removed by the collapse
     const Vec3 before = (position[p] - position[from]).cross(position[q] - position[from]);
@@ -39,9 +37,8 @@ void decimateToBaseShape(SegmentSphere& sphere, ProgressiveMesh& mesh, const Dec
   using VR = SegmentSphere::VertexRole;
   const int V = mesh.vertexSlots();
   const bool root = sphere.cap < 0;
-  auto movable = [&](int v) { return sphere.vertexRole[v] == VR::Own || sphere.vertexRole[v] == VR::ChildRepresentative; };
   int movableLeft = 0;
-  for (int v = 0; v < V; ++v) movableLeft += movable(v) && mesh.isVertexActive(v);
+  for (int v = 0; v < V; ++v) movableLeft += sphere.isMovable(v) && mesh.isVertexActive(v);
   auto done = [&] { return root ? mesh.activeVertices() <= 4 : movableLeft <= 1; };
 
   constexpr double kFoldPenalty = 1e30;
@@ -57,11 +54,11 @@ void decimateToBaseShape(SegmentSphere& sphere, ProgressiveMesh& mesh, const Dec
   std::vector<int> ring;
   bool relaxed = false;  // allow collapsing into a child's representative copy
   auto target = [&](int to) {
-    return movable(to) && (relaxed || sphere.vertexRole[to] != VR::ChildRepresentative);
+    return sphere.isMovable(to) && (relaxed || sphere.vertexRole[to] != VR::ChildRepresentative);
   };
   auto update = [&](int v) {
     ++stamp[v];
-    if (!mesh.isVertexActive(v) || !movable(v)) return;
+    if (!mesh.isVertexActive(v) || !sphere.isMovable(v)) return;
     mesh.ring(v, ring);
     Entry best{std::numeric_limits<double>::infinity(), v, -1, stamp[v]};
     for (int w : ring) {
@@ -76,7 +73,7 @@ void decimateToBaseShape(SegmentSphere& sphere, ProgressiveMesh& mesh, const Dec
     }
     if (best.to >= 0) heap.push(best);
   };
-  std::vector<int> touched;
+  std::vector<int> touched, first;
   for (int pass = 0; pass < 2 && !done(); ++pass) {
     relaxed = pass == 1;
     for (int v = 0; v < V; ++v) update(v);
@@ -95,7 +92,7 @@ void decimateToBaseShape(SegmentSphere& sphere, ProgressiveMesh& mesh, const Dec
       touched.clear();
       touched.push_back(e.to);
       mesh.ring(e.to, ring);
-      const std::vector<int> first = ring;
+      first = ring;  // scratch reused across collapses
       for (int w : first) {
         touched.push_back(w);
         mesh.ring(w, ring);
@@ -118,7 +115,7 @@ void decimateToBaseShape(SegmentSphere& sphere, ProgressiveMesh& mesh, const Dec
   for (int v = 0; v < V; ++v)
     if (mesh.isVertexActive(v)) {
       sphere.baseVertices.push_back(v);
-      if (!root && movable(v)) sphere.representative = v;
+      if (!root && sphere.isMovable(v)) sphere.representative = v;
     }
 }
 

@@ -20,9 +20,7 @@ Vec3 wedgeDirection(const SegmentSphere& s, const ProgressiveMesh& mesh, int v1,
   Vec3 d = Vec3::Zero();
   shortest = std::numeric_limits<double>::infinity();
   for (const int* t = mesh.vertexTrianglesBegin(v1); t != mesh.vertexTrianglesEnd(v1); ++t) {
-    const auto& tri = mesh.triangle(*t);
-    const int k = tri[0] == v1 ? 0 : tri[1] == v1 ? 1 : 2;
-    const int p = tri[(k + 1) % 3], q = tri[(k + 2) % 3];
+    const auto [p, q] = mesh.oppositeEdge(*t, v1);
     const Vec3 P = p == v2 ? c : s.sphere[p], Q = q == v2 ? c : s.sphere[q];
     if (p != v2) shortest = std::min(shortest, arcLength(c, P));
     if (q != v2) shortest = std::min(shortest, arcLength(c, Q));
@@ -72,15 +70,13 @@ int placeNextTo(SegmentSphere& s, const ProgressiveMesh& mesh, int v1, int v2, K
 // that v2 moves aside and opens v1's kernel instead of leaving a cluster of small triangles.
 void relaxPair(SegmentSphere& s, const ProgressiveMesh& mesh, KernelSearch& search, int v1, int v2,
                std::vector<std::array<Vec3, 3>>& scratch, std::vector<int>& ring) {
-  using VR = SegmentSphere::VertexRole;
-  auto movable = [&](int v) { return s.vertexRole[v] == VR::Own || s.vertexRole[v] == VR::ChildRepresentative; };
   for (int round = 0; round < 3; ++round) {
     for (int v : {v2, v1})
-      if (movable(v)) optimizeVertex(s, mesh, search, v, scratch);
+      if (s.isMovable(v)) optimizeVertex(s, mesh, search, v, scratch);
     for (int c : {v1, v2}) {
       mesh.ring(c, ring);
       for (int w : ring)
-        if (movable(w)) optimizeVertex(s, mesh, search, w, scratch);
+        if (s.isMovable(w)) optimizeVertex(s, mesh, search, w, scratch);
     }
   }
 }
@@ -103,8 +99,7 @@ void embedProgressively(SegmentSphere& sphere, ProgressiveMesh& mesh, const Embe
                         const std::function<void(double)>& progress) {
   KernelSearch search(mesh, sphere.position, sphere.sphere, options.kernel);
   std::function<void()> check;
-  const bool checkAll = options.checkEveryStep;
-  if (checkAll) check = [&] { requireBijective(sphere, &mesh, "after an optimization sweep"); };
+  if (options.checkEveryStep) check = [&] { requireBijective(sphere, &mesh, "after an optimization sweep"); };
   const int total = mesh.splitsLeft();
   double nextOptimize = options.optimizeStart;
   std::vector<std::array<Vec3, 3>> samples;
@@ -137,7 +132,7 @@ void embedProgressively(SegmentSphere& sphere, ProgressiveMesh& mesh, const Embe
         throw InvariantError("no valid position for vertex " + std::to_string(v1) + " next to " + std::to_string(v2) +
                              " on the sphere of segment " + std::to_string(sphere.segment));
     }
-    if (checkAll) requireBijective(sphere, &mesh, "after an insertion");
+    if (options.checkEveryStep) requireBijective(sphere, &mesh, "after an insertion");
     ++inserted;
     if (mesh.activeVertices() >= nextOptimize && mesh.splitsLeft() > 0) {
       if (options.areaScale == EmbedOptions::AreaScale::Sphere) search.setAreaScale(sphereAreaScale(sphere, mesh));

@@ -28,9 +28,7 @@ void KernelSearch::setVertex(int v, bool placed) {
   inverseEdges_.clear();
   double sum = 0;
   for (const int* t = mesh_.vertexTrianglesBegin(v); t != mesh_.vertexTrianglesEnd(v); ++t) {
-    const auto& tri = mesh_.triangle(*t);
-    const int k = tri[0] == v ? 0 : tri[1] == v ? 1 : 2;
-    const int p = tri[(k + 1) % 3], q = tri[(k + 2) % 3];
+    const auto [p, q] = mesh_.oppositeEdge(*t, v);
     corners_.push_back({p, q});
     area3d_.push_back(planarArea(position_[v], position_[p], position_[q]));
     // 3D triangle (v, p, q) in a frame of its plane: columns (p − v, q − v) as 2D vectors.

@@ -59,15 +59,12 @@ void ProgressiveMesh::ring(int v, std::vector<int>& out) const {
   // next[a] = b for each triangle (v, a, b) in counter-clockwise order.
   auto nextOf = [&](int a) {
     for (const int* t = vertexTrianglesBegin(v); t != vertexTrianglesEnd(v); ++t) {
-      const auto& tri = triangles_[*t];
-      const int k = tri[0] == v ? 0 : tri[1] == v ? 1 : 2;
-      if (tri[(k + 1) % 3] == a) return tri[(k + 2) % 3];
+      const auto [p, q] = oppositeEdge(*t, v);
+      if (p == a) return q;
     }
     return -1;
   };
-  const auto& first = triangles_[*vertexTrianglesBegin(v)];
-  const int k = first[0] == v ? 0 : first[1] == v ? 1 : 2;
-  int a = first[(k + 1) % 3];
+  int a = oppositeEdge(*vertexTrianglesBegin(v), v)[0];
   for (int i = 0; i < n && a >= 0; ++i) {
     out.push_back(a);
     a = nextOf(a);

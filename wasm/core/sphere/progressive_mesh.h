@@ -48,6 +48,13 @@ class ProgressiveMesh {
   const int* vertexTrianglesBegin(int v) const { return &pool_[start_[v]]; }
   const int* vertexTrianglesEnd(int v) const { return &pool_[start_[v]] + count_[v]; }
   int degree(int v) const { return count_[v]; }
+  /// The other two corners (p, q) of triangle t seen from its corner v: t = (v, p, q) up to
+  /// rotation, so (p, q) runs counter-clockwise around v. Precondition: v is a corner of t.
+  std::array<int, 2> oppositeEdge(int t, int v) const {
+    const auto& tri = triangles_[t];
+    const int k = tri[0] == v ? 0 : tri[1] == v ? 1 : 2;
+    return {tri[(k + 1) % 3], tri[(k + 2) % 3]};
+  }
 
   /// Appends the neighbours of v in counter-clockwise order (seen from outside) to `out`
   /// (cleared first). Precondition: v active. Cost: O(degree²) worst case, degree small.

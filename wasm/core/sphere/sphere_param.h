@@ -74,6 +74,12 @@ struct SegmentSphere {
   std::vector<int> baseVertices;
 
   SphereFigures figures;
+
+  /// Vertices that decimation may remove and the embedding may move: the segment's own and the
+  /// children's representative copies (the parent loop and the cap stay fixed).
+  bool isMovable(int v) const {
+    return vertexRole[v] == VertexRole::Own || vertexRole[v] == VertexRole::ChildRepresentative;
+  }
 };
 
 struct SphereParameterization {
