@@ -9,6 +9,15 @@ bool isProperAncestor(const std::vector<int>& parent, int a, int b) {
   return false;
 }
 
+// Makes `next` (one pass's result, computed from the old labelling) the labelling and returns
+// how many triangles changed.
+int adoptLabels(std::vector<int>& next, std::vector<int>& labels) {
+  int changed = 0;
+  for (std::size_t t = 0; t < labels.size(); ++t) changed += next[t] != labels[t];
+  labels.swap(next);
+  return changed;
+}
+
 }  // namespace
 
 LabelRelation labelRelation(const std::vector<int>& parent, int a, int b) {
@@ -43,10 +52,7 @@ int fixAncestral(const std::vector<std::array<int, 3>>& neighbors, const std::ve
         break;
       }
     }
-  int changed = 0;
-  for (std::size_t t = 0; t < labels.size(); ++t) changed += next[t] != labels[t];
-  labels.swap(next);
-  return changed;
+  return adoptLabels(next, labels);
 }
 
 int fixInosculation(const std::vector<std::array<int, 3>>& neighbors, const std::vector<int>& parent,
@@ -62,10 +68,7 @@ int fixInosculation(const std::vector<std::array<int, 3>>& neighbors, const std:
         break;
       }
     }
-  int changed = 0;
-  for (std::size_t t = 0; t < labels.size(); ++t) changed += next[t] != labels[t];
-  labels.swap(next);
-  return changed;
+  return adoptLabels(next, labels);
 }
 
 int relabelUntilValid(const std::vector<std::array<int, 3>>& neighbors, const std::vector<int>& parent,
