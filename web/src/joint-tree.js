@@ -2,6 +2,8 @@
 // Clicking an entry selects that joint; entries show the pair colour and the selection.
 // Joint names come from files: they are set with textContent only.
 
+import { element } from './dom.js';
+
 export class JointTree {
   /**
    * @param {HTMLElement} list      the <ul> to fill
@@ -29,17 +31,14 @@ export class JointTree {
     const stack = roots.map((j) => [j, 0]).reverse();
     while (stack.length) {
       const [j, depth] = stack.pop();
-      const item = document.createElement('li');
+      const item = element('li');
       item.setAttribute('role', 'treeitem');
       item.setAttribute('aria-level', String(depth + 1));
       item.setAttribute('aria-selected', 'false');
       item.dataset.joint = String(j);
       item.style.setProperty('--depth', String(depth));
-      const swatch = document.createElement('span');
-      swatch.className = 'swatch';
-      const label = document.createElement('span');
-      label.className = 'joint-name';
-      label.textContent = skeleton[j].name;
+      const swatch = element('span', 'swatch');
+      const label = element('span', 'joint-name', skeleton[j].name);
       item.append(swatch, label);
       item.title = skeleton[j].name;
       fragment.append(item);

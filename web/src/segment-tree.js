@@ -2,6 +2,7 @@
 // with its colour swatch and triangle count. Hovering an entry previews it, clicking pins it.
 // Joint names come from files: they are set with textContent only.
 import { segmentCss } from './segmentation.js';
+import { element } from './dom.js';
 
 export class SegmentTree {
   /**
@@ -41,7 +42,7 @@ export class SegmentTree {
       if (seen.has(i)) continue; // a malformed tree must not loop
       seen.add(i);
       const s = segments[i];
-      const item = document.createElement('li');
+      const item = element('li');
       item.setAttribute('role', 'treeitem');
       item.setAttribute('aria-level', String(depth + 1));
       item.dataset.segment = String(i);
@@ -49,14 +50,9 @@ export class SegmentTree {
       if (s.parent_joint) item.dataset.parent = s.parent_joint;
       item.style.setProperty('--depth', String(depth));
       item.style.setProperty('--segment-colour', segmentCss(i));
-      const swatch = document.createElement('span');
-      swatch.className = 'swatch segment-swatch';
-      const label = document.createElement('span');
-      label.className = 'joint-name';
-      label.textContent = s.joint;
-      const count = document.createElement('span');
-      count.className = 'triangle-count';
-      count.textContent = String(s.triangles);
+      const swatch = element('span', 'swatch segment-swatch');
+      const label = element('span', 'joint-name', s.joint);
+      const count = element('span', 'triangle-count', String(s.triangles));
       item.append(swatch, label, count);
       item.title = `${s.joint}: ${s.triangles} triangles, ${s.type}${s.parent_joint ? `, under ${s.parent_joint}` : ''}`;
       fragment.append(item);

@@ -3,6 +3,7 @@
 import { JointTree } from './joint-tree.js';
 import { SegmentTree } from './segment-tree.js';
 import { BUILTINS, describeSource } from './sources.js';
+import { element } from './dom.js';
 
 /** The error area: messages stay until dismissed (the newest few are kept). */
 export class ErrorArea {
@@ -12,11 +13,9 @@ export class ErrorArea {
   }
 
   show(message) {
-    const entry = document.createElement('div');
-    entry.className = 'error';
-    const text = document.createElement('span');
-    text.textContent = message;
-    const dismiss = document.createElement('button');
+    const entry = element('div', 'error');
+    const text = element('span', '', message);
+    const dismiss = element('button');
     dismiss.type = 'button';
     dismiss.textContent = '×';
     dismiss.title = 'Dismiss';
@@ -131,8 +130,7 @@ export class SidePanel {
     if (s.pieces !== 1) parts.push(`${s.pieces} pieces`);
     if (s.holes) parts.push(`${s.holes} holes`);
     if (s.genus) parts.push(`genus ${s.genus}`);
-    const title = document.createElement('strong');
-    title.textContent = s.name;
+    const title = element('strong', '', s.name);
     this.summary.replaceChildren(title, document.createTextNode(`: ${parts.join(', ')}`));
   }
 }
@@ -151,28 +149,20 @@ export class PairsList {
   render(pairs) {
     this.list.replaceChildren(
       ...pairs.map((pair, i) => {
-        const item = document.createElement('li');
-        item.className = 'pair';
+        const item = element('li', 'pair');
         item.dataset.a = pair.a;
         item.dataset.b = pair.b;
         item.style.setProperty('--pair-colour', pair.colour);
-        const swatch = document.createElement('span');
-        swatch.className = 'swatch';
-        const a = document.createElement('span');
-        a.className = 'pair-a';
-        a.textContent = pair.a;
+        const swatch = element('span', 'swatch');
+        const a = element('span', 'pair-a', pair.a);
         const arrow = document.createTextNode(' ↔ ');
-        const b = document.createElement('span');
-        b.className = 'pair-b';
-        b.textContent = pair.b;
+        const b = element('span', 'pair-b', pair.b);
         item.append(swatch, a, arrow, b);
         if (pair.root) {
-          const note = document.createElement('span');
-          note.className = 'root-note';
-          note.textContent = ' (main roots)';
+          const note = element('span', 'root-note', ' (main roots)');
           item.append(note);
         } else {
-          const remove = document.createElement('button');
+          const remove = element('button');
           remove.type = 'button';
           remove.className = 'remove-pair';
           remove.dataset.pair = String(i);
