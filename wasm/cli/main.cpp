@@ -6,6 +6,10 @@
 //   spheremorph check-pairs A B --pairs P.json
 //                                            validates a pairing against both segment trees
 //                                            (pairing/major_pairs.h); prints the major tree
+//   spheremorph align A B --pairs P.json [--alpha X] [--beta X] [--piecewise] [--json] [--spheres OUT.glb]
+//                                            stages 3–4: merges the spheres of unpaired joints and
+//                                            aligns every pair (Alg. 6, or piece-wise); JSON figures,
+//                                            OUT.glb with nodes A:<joint>, B:<joint>
 //   spheremorph generate DIR                 writes the built-in characters DIR/<id>.glb
 //   spheremorph segment FILE [--json] [--glb OUT.glb] [--field dominant|sum] [--crease λ]
 //                          [--smooth N] [--snap κ] [--keep-share s] [--boundary mincut|levelset]
@@ -28,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include "align/align_json.h"
 #include "bench.h"
 #include "builtin/builtin.h"
 #include "common/error.h"
@@ -46,7 +51,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: spheremorph inspect FILE [--json] | convert IN OUT.glb | suggest-pairs A B | "
-    "check-pairs A B --pairs P.json | generate DIR | segment FILE [--json] [--glb OUT.glb] [--field dominant|sum] [--crease L] "
+    "check-pairs A B --pairs P.json | align A B --pairs P.json [--alpha X] [--beta X] [--piecewise] [--json] [--spheres OUT.glb] | generate DIR | segment FILE [--json] [--glb OUT.glb] [--field dominant|sum] [--crease L] "
     "[--smooth N] [--snap K] [--keep-share S] [--boundary mincut|levelset] [--epsilon E] [--cut-crease L] [--band N] [--crossing-radius R] | param FILE [--single-sphere] [--json] [--spheres OUT.glb] | "
     "bench [load|generate|segment|param] [FILE...]";
 
@@ -73,6 +78,14 @@ sm::Character loadArgument(const std::string& arg) {
     return sm::builtinCharacter(arg.substr(prefix.size())).make();
   }
   return sm::loadGltfFile(arg);
+}
+
+sm::Pairing readPairing(const std::string& file, const sm::Character& a, const sm::Character& b) {
+  std::ifstream in(file);
+  if (!in) throw sm::InputError("cannot read " + file);
+  const nlohmann::json text = nlohmann::json::parse(in, nullptr, false);
+  if (text.is_discarded()) throw sm::InputError(file + ": not valid JSON");
+  return sm::pairingFromJson(text, a.skeleton, b.skeleton);
 }
 
 void printHuman(const nlohmann::json& s) {
@@ -134,16 +147,52 @@ int run(const std::vector<std::string>& args) {
       throw UsageError("check-pairs needs A, B and --pairs P.json (" + std::string(kUsage) + ")");
     const sm::Character a = loadArgument(files[0]);
     const sm::Character b = loadArgument(files[1]);
-    std::ifstream in(pairsFile);
-    if (!in) throw sm::InputError("cannot read " + pairsFile);
-    const nlohmann::json text = nlohmann::json::parse(in, nullptr, false);
-    if (text.is_discarded()) throw sm::InputError(pairsFile + ": not valid JSON");
-    const sm::Pairing pairing = sm::pairingFromJson(text, a.skeleton, b.skeleton);
+    const sm::Pairing pairing = readPairing(pairsFile, a, b);
     const sm::Segmentation segA = sm::segmentCharacter(a), segB = sm::segmentCharacter(b);
     const sm::MajorPairs major = sm::validateMajorPairs(pairing, a, segA, b, segB);
     nlohmann::json out = {{"ok", true}};
     out.update(sm::majorPairsToJson(major, a.skeleton, segA, b.skeleton, segB));
     std::cout << out.dump() << "\n";
+    return 0;
+  }
+  if (cmd == "align") {
+    std::string files[2], pairsFile, spheres;
+    bool json = false;
+    sm::AlignOptions options;
+    int n = 0;
+    for (std::size_t i = 1; i < args.size(); ++i) {
+      if (args[i] == "--pairs" && i + 1 < args.size()) pairsFile = args[++i];
+      else if (args[i] == "--json") json = true;
+      else if (args[i] == "--piecewise") options.piecewise = true;
+      else if (args[i] == "--alpha" && i + 1 < args.size()) options.boneAxis.alpha = numberArgument(args[i], args[i + 1]), ++i;
+      else if (args[i] == "--beta" && i + 1 < args.size()) options.boneAxis.beta = numberArgument(args[i], args[i + 1]), ++i;
+      else if (args[i] == "--spheres" && i + 1 < args.size()) spheres = args[++i];
+      else if (n < 2 && args[i].rfind("--", 0) != 0) files[n++] = args[i];
+      else throw UsageError("align takes A, B, --pairs P.json, --alpha X, --beta X, --piecewise, --json and --spheres OUT.glb (" + std::string(kUsage) + ")");
+    }
+    if (n != 2 || pairsFile.empty()) throw UsageError("align needs A, B and --pairs P.json (" + std::string(kUsage) + ")");
+    const sm::Character a = loadArgument(files[0]);
+    const sm::Character b = loadArgument(files[1]);
+    const sm::Pairing pairing = readPairing(pairsFile, a, b);
+    const sm::Segmentation segA = sm::segmentCharacter(a), segB = sm::segmentCharacter(b);
+    const sm::MajorPairs major = sm::validateMajorPairs(pairing, a, segA, b, segB);
+    const sm::SphereParameterization pa = sm::parameterizeHierarchical(a, segA);
+    const sm::SphereParameterization pb = sm::parameterizeHierarchical(b, segB);
+    const sm::Alignment alignment = sm::alignCharacters(pa, pb, major, options);
+    const nlohmann::json j = sm::alignmentToJson(alignment, options, a.skeleton, b.skeleton);
+    if (json) {
+      std::cout << j.dump() << "\n";
+    } else {
+      std::cout << a.name << " / " << b.name << " (" << j["mode"].get<std::string>() << "): " << alignment.pairs.size()
+                << " major spheres, inverted after merge " << alignment.invertedAfterMerge << ", after alignment "
+                << alignment.invertedAfterAlignment << ", boundary gap " << alignment.boundaryGapMax << " rad, "
+                << alignment.seconds << " s\n";
+      for (const auto& s : j["spheres"])
+        std::cout << "  " << s["joint_a"].get<std::string>() << " / " << s["joint_b"].get<std::string>() << ": cost "
+                  << s["cost"] << ", bone-axis angle " << s["bone_axis_angle"] << ", RBF max "
+                  << s["rbf_max_displacement"] << "\n";
+    }
+    if (!spheres.empty()) sm::writeFileBytes(sm::alignedSpheresGlb(alignment, a.skeleton, b.skeleton), spheres);
     return 0;
   }
   if (cmd == "generate") {

@@ -7,12 +7,19 @@
 namespace sm {
 
 std::vector<uint8_t> spheresGlb(const SphereParameterization& p, const Skeleton& skeleton) {
+  std::vector<NamedSphere> named;
+  for (const SegmentSphere& s : p.spheres) named.push_back({skeleton.jointName(s.joint), &s});
+  return spheresGlb(named);
+}
+
+std::vector<uint8_t> spheresGlb(std::span<const NamedSphere> spheres) {
   tinygltf::Model model;
   model.asset.version = "2.0";
   model.asset.generator = "SphereMorph spheres";
   GltfBufferWriter writer(model);
   tinygltf::Scene scene;
-  for (const SegmentSphere& s : p.spheres) {
+  for (const NamedSphere& named : spheres) {
+    const SegmentSphere& s = *named.sphere;
     std::vector<float> sphere, position;
     std::vector<uint32_t> indices;
     std::unordered_map<int, uint32_t> compact;
@@ -38,7 +45,7 @@ std::vector<uint8_t> spheresGlb(const SphereParameterization& p, const Skeleton&
     prim.indices = writer.accessor(indices, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, 1,
                                    TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER, false);
     tinygltf::Mesh mesh;
-    mesh.name = skeleton.jointName(s.joint);
+    mesh.name = named.name;
     mesh.primitives.push_back(prim);
     model.meshes.push_back(mesh);
     tinygltf::Node node;

@@ -4,6 +4,8 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
+#include <string>
 #include <vector>
 
 #include "character/character.h"
@@ -11,6 +13,14 @@
 
 namespace sm {
 
+/// One node per segment sphere of `p`, named after its joint.
 std::vector<uint8_t> spheresGlb(const SphereParameterization& p, const Skeleton& skeleton);
+
+/// One node per given sphere, with the given names (spheres without own triangles are skipped).
+struct NamedSphere {
+  std::string name;
+  const SegmentSphere* sphere = nullptr;
+};
+std::vector<uint8_t> spheresGlb(std::span<const NamedSphere> spheres);
 
 }  // namespace sm

@@ -1,0 +1,99 @@
+// Stages 3–4: sphere merging by the major joint pairs and the hierarchical alignment (reference
+// §6.1–6.2, Alg. 6; METHOD.md §3–4).
+//
+// For both characters, every segment whose joint is not paired is merged into its nearest paired
+// ancestor's sphere (merge/sphere_merge.h); both then have one sphere per pair, in the same tree
+// (pairing/major_pairs.h). Each pair's spheres are then brought into one frame, A's sphere frame
+// of that pair (B's sphere is rotated; A's stays), parent before child (Alg. 6):
+//  - the root pair by Eq. 6.1 over the representative vertices of its paired children
+//    (root_rotation.h);
+//  - every other pair by R_pat = R_A,j,d · R_B,j,d⁻¹ — the identity on our spheres, which are
+//    already in their joints' dress-pose frames — then the rotation that takes B's bone axis (the
+//    axis of its parent loop's circle, the inscribed cone's) onto A's, so that both parent loops
+//    lie on one circle as the text assumes, then R⊥ about that axis minimizing Eq. 6.5
+//    (bone_axis_rotation.h) against the parent spheres as already aligned.
+//  - Piece-wise baseline (the reference's comparison, after Chen et al.): every pair on its own,
+//    by Eq. 6.1 over its own features — its bone axis and its paired children's representative
+//    vertices — with no R⊥ and no parent-space term.
+// Then the exact alignment (§6.2.2) per boundary: one common loop by polar angle (boundary_merge.h),
+// the other side's vertices inserted on each side's boundary edges on both the child sphere and
+// the parent sphere, every common vertex half way between its two sides (the targets of Eq. 6.3)
+// on each sphere, and every other vertex by the RBF field (exact_alignment.h), folds prevented.
+//
+// Invariants (checked): after merging and after alignment, every sphere bijective; corresponding
+// boundaries coincide (boundary_gap.h) within 1e-9 rad in the same cyclic order, on the parent
+// sphere and on the child sphere.
+#pragma once
+
+#include <vector>
+
+#include "align/bone_axis_rotation.h"
+#include "align/boundary_merge.h"
+#include "align/exact_alignment.h"
+#include "align/root_rotation.h"
+#include "common/progress.h"
+#include "merge/sphere_merge.h"
+#include "pairing/major_pairs.h"
+#include "sphere/sphere_param.h"
+
+namespace sm {
+
+struct AlignOptions {
+  BoneAxisOptions boneAxis;  // α, β of Eq. 6.5 (defaults 0.8, 0.2) and the angle search
+  RootRotationOptions rootRotation;
+  bool piecewise = false;    // the piece-wise baseline instead of Alg. 6
+  EmbedOptions merge;        // the progressive embedding that merges spheres (stage 3)
+  BoundaryMergeOptions boundary;
+  ExactAlignmentOptions exact;
+  /// Edges longer than this (rad) are split before the exact alignment (edge_refinement.h); 0: off.
+  double maxEdgeArc = 0.2;
+  /// Throws InputError naming the first option out of range.
+  void validate() const;
+};
+
+/// One character's sphere of one pair.
+struct AlignedSphere {
+  MergedSphere merged;  // after merging, in its own sphere frame: the "before" of the alignment
+  std::vector<int> mergedJoints;     // the joints of merged.mergedSegments
+  Mat3 rotation = Mat3::Identity();  // rigid alignment: frame point = rotation · merged point (A: identity)
+  /// After the exact alignment, in the pair's frame: merged's mesh with the other side's boundary
+  /// vertices inserted on its boundary edges (vertices from merged.sphere.vertexSource.size() on,
+  /// vertexSource −1, described by `inserted`).
+  SegmentSphere aligned;
+  std::vector<int> vertexSegment;  // per vertex of `aligned`, as MergedSphere::vertexSegment
+  std::vector<BoundaryPoint> inserted;
+  ExactAlignmentStats exact;
+  int refined = 0;  // edges split before the exact alignment
+};
+
+struct AlignedPair {
+  AlignedSphere a, b;
+  /// Eq. 6.5 at the rotation used (non-root pairs; also for the piece-wise baseline, where φ is
+  /// not searched), Eq. 6.1 (mean arc², rad²) for the root pair.
+  double cost = 0;
+  double boneAxisAngle = 0;      // φ of R⊥ (rad); 0 for the root pair and the piece-wise baseline
+  bool boneAxisDetermined = false;
+  double boundaryGap = 0;        // rad, over this pair's parent boundary on both spheres
+  bool boundaryOrderKept = true;
+};
+
+struct Alignment {
+  bool piecewise = false;
+  MajorPairs major;
+  std::vector<AlignedPair> pairs;  // in MajorPairs::pairs order
+  int invertedAfterMerge = 0;
+  int invertedAfterAlignment = 0;
+  double boundaryGapMax = 0;  // rad
+  bool boundaryOrderKept = true;
+  double seconds = 0;
+};
+
+/// Merges and aligns the spheres of `pa` (character A's hierarchical parameterization) and `pb`
+/// (B's) by `major` (validateMajorPairs on the same segmentations). Progress: stages "merge A",
+/// "merge B", "align" (fraction of pairs). Throws InputError for a single-sphere
+/// parameterization or major pairs that do not fit the parameterizations; InvariantError if an
+/// invariant breaks.
+Alignment alignCharacters(const SphereParameterization& pa, const SphereParameterization& pb, const MajorPairs& major,
+                          const AlignOptions& options = {}, const ProgressFn& progress = {});
+
+}  // namespace sm
