@@ -385,9 +385,9 @@ TEST(PairingJson, ErrorsNameTheEntryAndTheProblem) {
   expectInputError(json::parse(R"({"pairs": [["hips", "Hips"]]})"), sa, sb,
                    "pair 0: 'Hips' is not a joint of B");
   expectInputError(json::parse(R"({"pairs": [["hips", "mixamorig:Hips"], ["hips", "mixamorig:Spine"]]})"),
-                   sa, sb, "pair 1: 'hips' of A is used twice");
+                   sa, sb, "pair (hips, mixamorig:Spine): hips of A is used twice, also in pair (hips, mixamorig:Hips)");
   expectInputError(json::parse(R"({"pairs": [["hips", "mixamorig:Hips"], ["spine", "mixamorig:Hips"]]})"),
-                   sa, sb, "pair 1: 'mixamorig:Hips' of B is used twice");
+                   sa, sb, "pair (spine, mixamorig:Hips): mixamorig:Hips of B is used twice, also in pair (hips, mixamorig:Hips)");
   // Ancestry is a later stage's check: a crossed pairing parses.
   EXPECT_EQ(pairingFromJson(json::parse(R"({"pairs": [["head", "mixamorig:Hips"], ["hips", "mixamorig:Head"]]})"),
                             sa, sb).pairs.size(), 2u);

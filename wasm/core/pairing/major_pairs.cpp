@@ -83,8 +83,8 @@ MajorPairs validateMajorPairs(const Pairing& pairing, const Character& a, const 
     const auto [ja, jb] = pairing.pairs[i];
     if (ja < 0 || ja >= static_cast<int>(sa.ownSegment.size()) || jb < 0 ||
         jb >= static_cast<int>(sb.ownSegment.size()))
-      throw InputError("pair " + std::to_string(i) + ": joint index out of range (" +
-                       std::to_string(ja) + ", " + std::to_string(jb) + ")");
+      throw PairingError("pair " + std::to_string(i) + ": joint index out of range (" +
+                         std::to_string(ja) + ", " + std::to_string(jb) + ")", i);
   }
   // Per pair: each joint used once, each joint owning a segment.
   for (int i = 0; i < P; ++i) {
@@ -93,13 +93,13 @@ MajorPairs validateMajorPairs(const Pairing& pairing, const Character& a, const 
       const int j = side == &sa ? pairing.pairs[i].first : pairing.pairs[i].second;
       for (int k = 0; k < i; ++k)
         if ((side == &sa ? pairing.pairs[k].first : pairing.pairs[k].second) == j)
-          throw InputError(where + side->joint(j) + " of " + side->name + " is used twice, also in " +
-                           pairName(pairing, k, sa, sb));
+          throw PairingError(where + side->joint(j) + " of " + side->name + " is used twice, also in " +
+                             pairName(pairing, k, sa, sb), i);
       const int s = side->ownSegment[j];
       if (s < 0)
-        throw InputError(where + side->joint(j) + " of " + side->name +
-                         " owns no segment (it is contracted into " +
-                         side->segmentJoint(side->seg.jointSegment[j]) + "'s)");
+        throw PairingError(where + side->joint(j) + " of " + side->name +
+                           " owns no segment (it is contracted into " +
+                           side->segmentJoint(side->seg.jointSegment[j]) + "'s)", i);
       side->pairOfSegment[s] = i;
     }
   }
@@ -113,8 +113,8 @@ MajorPairs validateMajorPairs(const Pairing& pairing, const Character& a, const 
                                                                    : pairing.pairs[pair].first)) +
              ")";
     };
-    throw InputError("the roots are not paired: " + describe(sa, rootA, sb) + ", " +
-                     describe(sb, rootB, sa));
+    throw PairingError("the roots are not paired: " + describe(sa, rootA, sb) + ", " +
+                       describe(sb, rootB, sa), -1);
   }
   // Ancestry, both ways, on the segment trees.
   MajorPairs out;
@@ -130,10 +130,10 @@ MajorPairs validateMajorPairs(const Pairing& pairing, const Character& a, const 
       const Side& yes = inA ? sa : sb;
       const Side& no = inA ? sb : sa;
       const int yi = inA ? ai : bi, yj = inA ? aj : bj, ni = inA ? bi : ai, nj = inA ? bj : aj;
-      throw InputError(pairName(pairing, j, sa, sb) + ": " + yes.joint(yi) + " is an ancestor of " +
-                       yes.joint(yj) + " in " + yes.name + "'s segment tree but " + no.joint(ni) +
-                       " is not an ancestor of " + no.joint(nj) + " in " + no.name + "'s" +
-                       yes.rehangHint(yi, yj) + no.rehangHint(ni, nj));
+      throw PairingError(pairName(pairing, j, sa, sb) + ": " + yes.joint(yi) + " is an ancestor of " +
+                         yes.joint(yj) + " in " + yes.name + "'s segment tree but " + no.joint(ni) +
+                         " is not an ancestor of " + no.joint(nj) + " in " + no.name + "'s" +
+                         yes.rehangHint(yi, yj) + no.rehangHint(ni, nj), j);
     }
     MajorPair& m = out.pairs[j];
     m.jointA = aj, m.jointB = bj;

@@ -44,7 +44,9 @@ struct MajorPairs {
 
 /// Checks `pairing` against both segment trees and returns the major pairs, their segments and
 /// the major tree. `segA` must be `a`'s segmentation (segmentCharacter(a)) and `segB` `b`'s.
-/// Throws InputError naming the pair and the reason for the first problem found, in this order:
+/// Throws InputError naming the pair and the reason for the first problem found, in this order
+/// (all but a foreign segmentation as PairingError, whose `pair` is the index of the pair named,
+/// -1 for the roots):
 ///  - a joint index out of range, or a segmentation that does not belong to its character;
 ///  - per pair in order: a joint used twice ("pair (X, Y): X of A is used twice, also in pair
 ///    (X, Z)"); a joint that owns no segment ("pair (X, Y): Y of B owns no segment (it is

@@ -91,19 +91,26 @@ Pairing pairingFromJson(const nlohmann::json& json, const Skeleton& a, const Ske
   const nlohmann::json& pairs = json["pairs"];
   if (!pairs.is_array()) throw InputError("pairing: \"pairs\" is not an array");
   Pairing out;
-  std::vector<bool> usedA(a.joints.size(), false), usedB(b.joints.size(), false);
+  std::vector<int> usedA(a.joints.size(), -1), usedB(b.joints.size(), -1);  // the pair using each joint
+  std::vector<std::string> names;                                            // "pair (x, y)" per pair
   for (size_t i = 0; i < pairs.size(); ++i) {
     const nlohmann::json& e = pairs[i];
     const std::string where = "pair " + std::to_string(i) + ": ";
     if (!e.is_array() || e.size() != 2 || !e[0].is_string() || !e[1].is_string())
-      throw InputError(where + "expected an array of two joint names, got " + e.dump());
+      throw PairingError(where + "expected an array of two joint names, got " + e.dump(), int(i));
     const std::string na = e[0].get<std::string>(), nb = e[1].get<std::string>();
     const int ja = a.jointByName(na), jb = b.jointByName(nb);
-    if (ja < 0) throw InputError(where + "'" + na + "' is not a joint of A");
-    if (jb < 0) throw InputError(where + "'" + nb + "' is not a joint of B");
-    if (usedA[ja]) throw InputError(where + "'" + na + "' of A is used twice");
-    if (usedB[jb]) throw InputError(where + "'" + nb + "' of B is used twice");
-    usedA[ja] = usedB[jb] = true;
+    if (ja < 0) throw PairingError(where + "'" + na + "' is not a joint of A", int(i));
+    if (jb < 0) throw PairingError(where + "'" + nb + "' is not a joint of B", int(i));
+    names.push_back("pair (" + na + ", " + nb + ")");
+    // Worded as validateMajorPairs words it (major_pairs.h), which sees pairings made in code.
+    auto once = [&](int used, const std::string& name, const char* side) {
+      if (used >= 0)
+        throw PairingError(names[i] + ": " + name + " of " + side + " is used twice, also in " + names[used], int(i));
+    };
+    once(usedA[ja], na, "A");
+    once(usedB[jb], nb, "B");
+    usedA[ja] = usedB[jb] = int(i);
     out.pairs.emplace_back(ja, jb);
   }
   return out;

@@ -11,11 +11,22 @@
 #include <nlohmann/json.hpp>
 
 #include "character/character.h"
+#include "common/error.h"
 
 namespace sm {
 
 struct Pairing {
   std::vector<std::pair<int, int>> pairs;  // joint indices of A and of B
+};
+
+/// A pairing refused by an input check (pairingFromJson, validateMajorPairs): the message names
+/// the pair and the reason; `pair` is that pair's index in the pairing, or -1 when the refusal is
+/// about no single pair (the roots not paired, a segmentation of another character), so that a
+/// caller can mark the pair without reading the message.
+class PairingError : public InputError {
+ public:
+  PairingError(const std::string& message, int pair) : InputError(message), pair(pair) {}
+  int pair;
 };
 
 /// Proposes a pairing: the main roots are always paired first; then joints whose names and
@@ -25,8 +36,8 @@ Pairing suggestPairs(const Character& a, const Character& b);
 
 nlohmann::json pairingToJson(const Pairing& pairing, const Skeleton& a, const Skeleton& b);
 
-/// Parses the text form; throws InputError naming the entry that is malformed or names a joint
-/// that does not exist.
+/// Parses the text form; throws InputError for a text that is not a pairing, and PairingError
+/// naming the entry that is malformed, names a joint that does not exist or uses one twice.
 Pairing pairingFromJson(const nlohmann::json& json, const Skeleton& a, const Skeleton& b);
 
 }  // namespace sm
