@@ -13,6 +13,7 @@
 #include "common/error.h"
 #include "io/gltf_load.h"
 #include "io/summary.h"
+#include "pairing/major_pairs.h"
 #include "pairing/suggest_pairs.h"
 #include "segment/segment.h"
 #include "segment/segment_json.h"
@@ -164,27 +165,43 @@ class Core {
     return out;
   }
 
-  /// A suggested pairing between the characters in slots A and B.
+  /// A suggested pairing between the characters in slots A and B: {"ok": true, "pairing": {...}}.
+  /// When both slots are segmented it is fitted to their segment trees (fitPairingToSegments, as
+  /// `spheremorph suggest-pairs` does): the root segments' joints first, then the skeleton
+  /// suggestion's pairs that stages 3–4 accept, so checkPairs accepts it. Otherwise the skeleton
+  /// suggestion, the main roots first.
   std::string suggestPairs() {
     return guarded([&] {
       requireBoth();
       const sm::Character &a = *a_.character, &b = *b_.character;
-      // The skeleton suggestion: the page keeps the main roots paired and maps them to the root
-      // segments itself (fitPairingToSegments, which the command line uses, pairs the root
-      // segments' joints instead; reconciling the two is left to the alignment work).
       sm::Pairing p = sm::suggestPairs(a, b);
+      if (a_.segmentation && b_.segmentation) p = sm::fitPairingToSegments(p, a, *a_.segmentation, b, *b_.segmentation);
       return json{{"ok", true}, {"pairing", sm::pairingToJson(p, a.skeleton, b.skeleton)}}.dump();
     });
   }
 
-  /// Checks that a pairing's names are joints of A and B (each used once).
+  /// Checks a pairing (its text form) against slots A and B. With both slots segmented, for
+  /// stages 3–4 (validateMajorPairs: every paired joint owns a segment, the root segments paired,
+  /// ancestry kept on the segment trees): {"ok": true, "pairs": N, "major_tree": [...]}
+  /// (majorPairsToJson, as `spheremorph check-pairs`); otherwise only that the names are joints
+  /// of A and B, each used once: {"ok": true, "pairs": N}. A refusal is {"ok": false, "error":
+  /// "<the pair and the reason>", "pair": the index of that pair in the pairing, or -1}.
   std::string checkPairs(const std::string& pairingJson) {
     return guarded([&] {
       requireBoth();
       json j = json::parse(pairingJson, nullptr, false);
       if (j.is_discarded()) throw sm::InputError("pairing is not valid JSON");
-      sm::Pairing p = sm::pairingFromJson(j, a_.character->skeleton, b_.character->skeleton);
-      return json{{"ok", true}, {"pairs", p.pairs.size()}}.dump();
+      const sm::Character &a = *a_.character, &b = *b_.character;
+      try {
+        sm::Pairing p = sm::pairingFromJson(j, a.skeleton, b.skeleton);
+        if (!a_.segmentation || !b_.segmentation) return json{{"ok", true}, {"pairs", p.pairs.size()}}.dump();
+        const sm::MajorPairs major = sm::validateMajorPairs(p, a, *a_.segmentation, b, *b_.segmentation);
+        json out = {{"ok", true}};
+        out.update(sm::majorPairsToJson(major, a.skeleton, *a_.segmentation, b.skeleton, *b_.segmentation));
+        return out.dump();
+      } catch (const sm::PairingError& e) {
+        return json{{"ok", false}, {"error", e.what()}, {"pair", e.pair}}.dump();
+      }
     });
   }
 

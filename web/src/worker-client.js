@@ -96,12 +96,20 @@ export class WorkerClient {
     return this.request((id) => Request.paramSingle(id, slot), onProgress);
   }
 
-  /** Resolves with {pairs: [[a, b], ...]} proposed by the core. */
+  /**
+   * Resolves with {pairs: [[a, b], ...]} proposed by the core: fitted to the segment trees (root
+   * segments first) when both slots are segmented, else the skeleton suggestion (main roots first).
+   */
   suggestPairs() {
     return this.request((id) => Request.suggestPairs(id));
   }
 
-  /** Resolves when the core accepts the pairing; rejects with its message otherwise. */
+  /**
+   * Resolves with the core's verdict on a pairing: {ok: true, pairs, major_tree} (major_tree only
+   * when both slots are segmented: then checked for stages 3–4), or a refusal {ok: false, error:
+   * the pair and the reason, pair: its index in pairing.pairs or -1}. Rejects when the core could
+   * not check it (a slot empty, a broken request).
+   */
   checkPairs(pairing) {
     return this.request((id) => Request.checkPairs(id, pairing));
   }

@@ -12,7 +12,12 @@
 //   {type: 'progress', id, stage: string, fraction}   fraction in [0, 1]; param's stages are
 //                                                     "sphere <joint>", one per segment
 //   {type: 'result', id, result}                      load: the summary; suggest-pairs: the
-//                                                     pairing; check-pairs: {ok: true};
+//                                                     pairing (fitted to the segment trees
+//                                                     when both slots are segmented);
+//                                                     check-pairs: the core's verdict, {ok:
+//                                                     true, pairs, major_tree (both slots
+//                                                     segmented)} or a refusal {ok: false,
+//                                                     error, pair (index, -1: none)};
 //                                                     segment: {segmentation, mesh} (mesh: the
 //                                                     refined mesh's typed arrays, transferred);
 //                                                     param: {param, mesh, spheres} (param: the

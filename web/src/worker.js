@@ -9,16 +9,30 @@ import { Reply, requestProblem } from './worker-protocol.js';
 const NAME = 'worker';
 let core = null;
 
-/** The core answers with JSON text {ok, ...}; returns the payload or throws its message. */
-function unwrap(text, field) {
-  let answer;
+/** The core's answer, JSON text {ok, ...}, parsed; throws when it is not JSON. */
+function parse(text) {
   try {
-    answer = JSON.parse(text);
+    return JSON.parse(text);
   } catch {
     throw new Error(`the core answered with something that is not JSON: ${String(text).slice(0, 80)}`);
   }
+}
+
+/** The core answers with JSON text {ok, ...}; returns the payload or throws its message. */
+function unwrap(text, field) {
+  const answer = parse(text);
   if (!answer.ok) throw new Error(answer.error || 'the core failed without a message');
   return field ? answer[field] : { ok: true };
+}
+
+/**
+ * check-pairs: a refusal of the pairing (a message naming a pair, and its index) is an answer,
+ * not a failure; any other {ok: false} (no characters, bad JSON) throws like unwrap.
+ */
+function verdict(text) {
+  const answer = parse(text);
+  if (!answer.ok && !Number.isInteger(answer.pair)) unwrap(text);
+  return answer;
 }
 
 /**
@@ -79,7 +93,7 @@ function handle(msg) {
     case 'suggest-pairs':
       return { result: unwrap(core.suggestPairs(), 'pairing') };
     case 'check-pairs':
-      return { result: unwrap(core.checkPairs(JSON.stringify(msg.pairing))) };
+      return { result: verdict(core.checkPairs(JSON.stringify(msg.pairing))) };
     default:
       throw new Error(`unknown request type ${msg.type}`);
   }
