@@ -49,7 +49,7 @@ export async function pause(page) {
 }
 
 /**
- * A bone of `side` that a click picks unambiguously, away from the main root (already paired):
+ * A bone of `side` that a click picks unambiguously, other than the root pair's (already paired):
  * {joint, name, x, y}. Prefers bones far from the other bones' click points.
  */
 export async function clickableBone(page, side, avoid = []) {

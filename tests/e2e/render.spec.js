@@ -20,7 +20,7 @@ test('the default pair renders both characters with their joint trees', async ({
   await expect(page.locator('#side-A .source-label')).toHaveText('built-in: Biped');
   expect(s.pairs.length).toBe(1);
   await expect(page.locator('#pairs-list li')).toHaveCount(1);
-  await expect(page.locator('#pairs-list li').first()).toContainText('main roots');
+  await expect(page.locator('#pairs-list li').first()).toContainText('Hips ↔ Hips (root segments)');
   await expect(page.locator('#errors .error')).toHaveCount(0);
 
   // Each side plays a clip chosen in its selector (the page starts paused for reduced motion).

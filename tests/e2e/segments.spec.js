@@ -145,17 +145,30 @@ test('with the corpus: joints without a segment cannot be paired; a character th
     await expect(notice).toBeEmpty();
   });
 
-  await test.step('suggested pairs keep only joints that own a segment (the root pair stays)', async () => {
+  await test.step('the root pair is the root segments\' joints, not the main root that owns none', async () => {
+    const s = await state(page);
+    expect(s.pairs[0]).toEqual(['Hips', 'b_Hip_01']); // fox's main root _rootJoint is contracted into b_Hip_01
+    expect(s.B.segments.joints[0]).toBe('b_Hip_01');
+    await expect(page.locator('#pairs-list li').first()).toContainText('Hips ↔ b_Hip_01 (root segments)');
+    await expect(page.locator('#pair-check')).toHaveText('Valid for merging and alignment: 2 major pairs');
+  });
+
+  await test.step('a link made with the main roots paired (an older page) maps them to the root pair', async () => {
+    const pairs = { pairs: [['Hips', '_rootJoint'], ['Head', 'b_Head_05']] };
+    await page.evaluate((p) => (window.location.hash = `#a=builtin:biped&b=local:fox.glb&pairs=${encodeURIComponent(JSON.stringify(p))}`), pairs);
+    await expect.poll(async () => (await state(page)).pairs).toEqual([['Hips', 'b_Hip_01'], ['Head', 'b_Head_05']]);
+    expect((await state(page)).errors, 'the old root pair is not reported as dropped').toEqual([]);
+    await expect(page.locator('#pair-check')).toHaveText('Valid for merging and alignment: 2 major pairs');
+  });
+
+  await test.step('suggested pairs are fitted to the segment trees: the root segments first, accepted', async () => {
     await page.getByRole('button', { name: 'Suggest pairs' }).click();
     await expect.poll(async () => (await state(page)).pairs.length).toBeGreaterThan(2);
     const s = await state(page);
     const [root, ...rest] = s.pairs;
-    expect(root[1]).toBe('_rootJoint'); // the main root owns no segment but stays paired
+    expect(root).toEqual(['Hips', 'b_Hip_01']);
     for (const [, b] of rest) expect(s.B.segments.joints).toContain(b);
-    // A proposed pair naming a joint that owns no segment is dropped with the reason (which ones
-    // the core proposes depends on both characters' segmentations).
-    for (const error of s.errors) expect(error).toMatch(/was dropped: \S+ owns no segment: its weight is counted in \S+'s segment/);
-    while ((await page.locator('#errors .error').count()) > 0) await page.locator('#errors .error button').first().click();
+    await expect(page.locator('#pair-check')).toHaveText(`Valid for merging and alignment: ${s.pairs.length} major pairs`);
     await expect(page.locator('#errors .error')).toHaveCount(0);
   });
 

@@ -28,6 +28,9 @@ function reportAll(problems, limit = 3) {
 
 // ---- state -------------------------------------------------------------------------------
 
+/** A side's segmentation before it has one (see `sides`). */
+const noSegmentation = () => ({ state: 'none', info: null, reason: '', pinned: -1, previewed: -1, hovered: -1 });
+
 /** Per side: what is shown (committed only after both the core and three.js read it). */
 const sides = Object.fromEntries(
   SIDES.map((side) => [
@@ -36,7 +39,7 @@ const sides = Object.fromEntries(
       source: null, name: null, summary: null, view: null, bytes: null, clip: -1, selected: -1, queue: Promise.resolve(),
       // The segmentation: state 'none'|'pending'|'ready'|'failed'; info from readSegmentation;
       // pinned: the segment clicked in the segment tree; previewed: the one hovered there.
-      seg: { state: 'none', info: null, reason: '', pinned: -1, previewed: -1, hovered: -1 },
+      seg: noSegmentation(),
       // The spheres of that segmentation: state 'none'|'running'|'ready'|'failed'; param: the
       // core's answer (figures per sphere and in total).
       sphere: { state: 'none', param: null, reason: '' },
@@ -57,9 +60,25 @@ function unpairable(side, name) {
   const { seg } = sides[side];
   return seg.state === 'ready' && !seg.info.owner.has(name) ? seg.info.reasonFor(name) : '';
 }
-/** Joints that exist and may be paired (the root pair is exempt, see filterPairs). */
+/** Joints that exist and may be paired. */
 const pairable = (side) => (name) => hasJoint(side)(name) && !unpairable(side, name);
 const bothLoaded = () => SIDES.every((side) => sides[side].summary);
+const bothSegmented = () => SIDES.every((side) => sides[side].seg.state === 'ready');
+const mainRoot = (side) => jointName(side, sides[side].summary.main_root);
+/**
+ * A side's joint in the root pair: the joint of its root segment once it is segmented (stages 3–4
+ * pair the root segments; a main root often owns no segment), its main root before or without.
+ */
+function rootJoint(side) {
+  const { seg } = sides[side];
+  return seg.state === 'ready' ? seg.info.segments[rootSegment(seg.info)].joint : mainRoot(side);
+}
+/** Puts the root pair on the sides' current root joints (see rootJoint). */
+function updateRoots() {
+  if (!bothLoaded()) return;
+  const segmented = SIDES.filter((side) => sides[side].seg.state === 'ready').length;
+  pairing.setRoots(rootJoint('A'), rootJoint('B'), ['main roots', 'roots', 'root segments'][segmented]);
+}
 
 // ---- parts of the page -------------------------------------------------------------------
 
@@ -106,7 +125,7 @@ const spherePanels = Object.fromEntries(
   SIDES.map((side) => [side, new SpherePanel($(`#side-${side} .sphere-stage`), () => parameterize(side))]),
 );
 
-const pairsList = new PairsList($('#pairs-list'), (i) => {
+const pairsList = new PairsList($('#pairs-list'), $('#pair-check'), (i) => {
   try {
     pairing.remove(i);
   } catch (err) {
@@ -158,6 +177,19 @@ const segmentLabel = $('#segment-label');
 const suggestButton = $('#suggest-pairs');
 suggestButton.addEventListener('click', suggestPairs);
 $('#clear-pairs').addEventListener('click', () => pairing.clear());
+
+// The pairing's text form, to copy or to edit and apply.
+const pairsText = $('#pairs-text');
+$('#apply-pairs').addEventListener('click', () => {
+  let json;
+  try {
+    json = JSON.parse(pairsText.value);
+  } catch (err) {
+    report(`${NAME}: the pairs text is not JSON (${err.message})`);
+    return;
+  }
+  replacePairs(json);
+});
 
 function updateButtons() {
   suggestButton.disabled = !(coreReady && bothLoaded() && pendingLoads === 0);
@@ -218,7 +250,8 @@ function load(side, getData) {
 
 function commit(side, data, summary, view) {
   const s = sides[side];
-  Object.assign(s, { source: data.source, name: data.name, summary, view, bytes: data.bytes, selected: -1 });
+  // The segmentation belonged to the previous character; segment() makes this one's.
+  Object.assign(s, { source: data.source, name: data.name, summary, view, bytes: data.bytes, selected: -1, seg: noSegmentation() });
   viewer?.setView(side, view);
   const panel = panels[side];
   panel.setSource(data.source);
@@ -227,12 +260,9 @@ function commit(side, data, summary, view) {
   panel.setClips(summary.clips, s.clip);
   view.setClip(s.clip);
   panel.tree.setSkeleton(summary.skeleton, summary.main_root);
-  if (bothLoaded()) {
-    pairing.retain(hasJoint('A'), hasJoint('B'));
-    pairing.setRoots(jointName('A', sides.A.summary.main_root), jointName('B', sides.B.summary.main_root));
-  } else {
-    refresh();
-  }
+  if (bothLoaded()) pairing.retain(hasJoint('A'), hasJoint('B'));
+  updateRoots();
+  refresh();
 }
 
 // ---- segments ----------------------------------------------------------------------------
@@ -245,8 +275,9 @@ async function segment(side) {
   const s = sides[side];
   const { view } = s;
   const panel = panels[side];
-  s.seg = { state: 'pending', info: null, reason: '', pinned: -1, previewed: -1, hovered: -1 };
+  s.seg = { ...noSegmentation(), state: 'pending' };
   panel.setSegments('pending');
+  checkPairs(); // not until both sides are segmented again
   clearSpheres(side); // the core dropped them with the segmentation they covered
   applySegmentRule(side);
   let next;
@@ -264,10 +295,12 @@ async function segment(side) {
     panel.setSegments('failed', { reason });
   }
   s.seg = next;
+  updateRoots();
   applySegmentRule(side);
   showHighlight(side);
   updateButtons();
   refresh();
+  checkPairs();
 }
 
 /** Pins segment i of a side (clicked in the tree or on the character); clicking it again unpins it. */
@@ -280,7 +313,7 @@ function pinSegment(side, i) {
 
 /**
  * Only joints that own a segment can be paired: marks the others in the joint tree and drops the
- * pairs that use them (with a message). The root pair stays.
+ * pairs that use them (with a message). The root pair is on joints that own one (updateRoots).
  */
 function applySegmentRule(side) {
   const s = sides[side];
@@ -293,23 +326,27 @@ function applySegmentRule(side) {
   panels[side].tree.setUnpairable(reasons);
   if (s.selected >= 0 && reasons.has(s.selected)) s.selected = -1;
   if (!bothLoaded()) return;
-  const dropped = pairing.list().filter((p) => !p.root && (unpairable('A', p.a) || unpairable('B', p.b)));
+  const dropped = pairing.list().filter((p) => unpairable('A', p.a) || unpairable('B', p.b));
   if (!dropped.length) return;
   reportAll(dropped.map((p) => `${NAME}: pair ("${p.a}", "${p.b}") was dropped: ${unpairable('A', p.a) || unpairable('B', p.b)}`));
   pairing.retain(pairable('A'), pairable('B'));
 }
 
 /**
- * Drops the pairs of a text-form pairing that name joints owning no segment (the root pair is
- * exempt). Returns {json, problems}; malformed pairs are left for Pairing.replaceFrom to report.
+ * Drops the pairs of a text-form pairing that name joints owning no segment, with the reason, and
+ * the root pair, silently: the page always has it. The root pair of the text may be the current
+ * one or the main roots (a link made before both sides were segmented, or by an older page): both
+ * mean the page's root pair. Returns {json, problems}; malformed pairs are left for
+ * Pairing.replaceFrom to report.
  */
 function filterPairs(json) {
   if (!json || !Array.isArray(json.pairs)) return { json, problems: [] };
   const problems = [];
-  const root = pairing.root;
+  const { root } = pairing;
+  const isRoot = ([a, b]) => root && ((a === root[0] && b === root[1]) || (a === mainRoot('A') && b === mainRoot('B')));
   const pairs = json.pairs.filter((pair, i) => {
     if (!Array.isArray(pair) || typeof pair[0] !== 'string' || typeof pair[1] !== 'string') return true;
-    if (root && pair[0] === root[0] && pair[1] === root[1]) return true;
+    if (isRoot(pair)) return false;
     const reason = unpairable('A', pair[0]) || unpairable('B', pair[1]);
     if (reason) problems.push(`${NAME}: pair ${i} ("${pair[0]}", "${pair[1]}") was dropped: ${reason}`);
     return !reason;
@@ -321,6 +358,33 @@ function filterPairs(json) {
 function replacePairs(json) {
   const filtered = filterPairs(json);
   reportAll([...filtered.problems, ...pairing.replaceFrom(filtered.json, hasJoint('A'), hasJoint('B'))]);
+}
+
+let lastCheck = 0; // the id of the newest check: the answers of older ones are dropped
+
+/**
+ * Asks the core whether stages 3–4 accept the pairing (once both sides are segmented) and shows
+ * its verdict next to the pairs list: accepted, or refused naming the pair and the reason, that
+ * pair marked. Called after every change of the pairs or of a segmentation. The pairing stays as
+ * it is either way; a failed request is shown there too.
+ */
+async function checkPairs() {
+  const id = ++lastCheck;
+  if (!bothLoaded() || !bothSegmented()) {
+    pairsList.showCheck({ state: 'none' });
+    return;
+  }
+  pairsList.showCheck({ state: 'pending' });
+  let check;
+  try {
+    const answer = await client.checkPairs(pairing.toJSON());
+    if (!answer.ok) check = { state: 'refused', message: answer.error, pair: answer.pair ?? -1 };
+    else if (!answer.major_tree) check = { state: 'failed', message: 'the core holds no segmentation of one side' };
+    else check = { state: 'ok', pairs: answer.pairs };
+  } catch (err) {
+    check = { state: 'failed', message: (err instanceof Error ? err.message : String(err)).replace(/^worker: /, '') };
+  }
+  if (id === lastCheck) pairsList.showCheck(check);
 }
 
 /**
@@ -529,12 +593,16 @@ function refresh() {
     panels[side].tree.setMarks(byJoint, s.selected);
   }
   pairsList.render(pairing.list());
+  if (document.activeElement !== pairsText) pairsText.value = JSON.stringify(pairing.toJSON());
   viewer?.redraw();
   if (!restoring && bothLoaded()) {
     writeUrlState({ sources: { A: sides.A.source, B: sides.B.source }, pairs: pairing.toJSON() });
   }
 }
-pairing.onChange(refresh);
+pairing.onChange(() => {
+  refresh();
+  checkPairs();
+});
 
 // ---- the URL -----------------------------------------------------------------------------
 
@@ -555,10 +623,7 @@ async function restore(initial) {
       }
     }),
   );
-  if (wanted.pairs && bothLoaded()) {
-    replacePairs(wanted.pairs);
-    client.checkPairs(pairing.toJSON()).catch(report);
-  }
+  if (wanted.pairs && bothLoaded()) replacePairs(wanted.pairs);
   restoring = false;
   refresh();
 }
@@ -602,6 +667,7 @@ window.__spheremorph = {
       A: side(sides.A, 'A'),
       B: side(sides.B, 'B'),
       pairs: pairing.toJSON().pairs,
+      pairCheck: pairsList.check,
       errors: [...document.querySelectorAll('#errors .error span')].map((e) => e.textContent),
     };
   },

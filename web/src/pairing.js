@@ -2,7 +2,9 @@
 //
 // Text form, everywhere (page, URL, files, command line): {"pairs": [["jointOfA", "jointOfB"], ...]}
 // with pairing names (the glTF node name, or "#<node index>" for an unnamed joint node).
-// The main roots are paired from the start; that pair comes first and cannot be removed.
+// The roots are paired from the start; that pair comes first and cannot be removed. Which joints
+// are the roots is the page's choice (setRoots): the main roots of the skeletons until both
+// characters are segmented, then the joints of the two root segments, which stages 3–4 need.
 // Each joint is in at most one pair: adding a pair replaces the pairs that used its joints.
 
 const NAME = 'pairing';
@@ -24,6 +26,7 @@ export function pairColour(i) {
 export class Pairing {
   constructor() {
     this.root = null; // [nameA, nameB] or null while a side is missing
+    this.rootKind = 'main roots'; // what the root pair is, as the pair list says it
     this.rest = []; // further pairs, in the order they were made
     this.listeners = new Set();
   }
@@ -36,9 +39,9 @@ export class Pairing {
     for (const listener of this.listeners) listener(this);
   }
 
-  /** All pairs, root pair first: [{a, b, colour, root}]. */
+  /** All pairs, root pair first: [{a, b, colour, root}] (the root pair also has its `kind`). */
   list() {
-    const all = this.root ? [{ a: this.root[0], b: this.root[1], root: true }] : [];
+    const all = this.root ? [{ a: this.root[0], b: this.root[1], root: true, kind: this.rootKind }] : [];
     for (const [a, b] of this.rest) all.push({ a, b, root: false });
     return all.map((p, i) => ({ ...p, colour: pairColour(i) }));
   }
@@ -48,10 +51,16 @@ export class Pairing {
     return { pairs: this.list().map((p) => [p.a, p.b]) };
   }
 
-  /** Sets the root pair (the two main roots); drops other pairs that used either root. */
-  setRoots(a, b) {
-    this.root = a !== null && b !== null ? [a, b] : null;
-    if (this.root) this.rest = this.rest.filter(([x, y]) => x !== a && y !== b);
+  /**
+   * Sets the root pair (kind: what the two joints are, e.g. 'main roots' or 'root segments');
+   * drops other pairs that used either root. Notifies only when something changed.
+   */
+  setRoots(a, b, kind = 'main roots') {
+    const root = a !== null && b !== null ? [a, b] : null;
+    const rest = root ? this.rest.filter(([x, y]) => x !== a && y !== b) : this.rest;
+    const same = root?.[0] === this.root?.[0] && root?.[1] === this.root?.[1] && kind === this.rootKind;
+    if (same && rest.length === this.rest.length) return;
+    Object.assign(this, { root, rest, rootKind: kind });
     this.changed();
   }
 
@@ -63,7 +72,7 @@ export class Pairing {
     if (typeof a !== 'string' || typeof b !== 'string') throw new Error(`${NAME}: joint names must be strings`);
     if (this.root && a === this.root[0] && b === this.root[1]) return;
     if (this.root && (a === this.root[0] || b === this.root[1])) {
-      throw new Error(`${NAME}: the main roots are already paired with each other; pick other joints`);
+      throw new Error(`${NAME}: the ${this.rootKind} are already paired with each other; pick other joints`);
     }
     this.rest = this.rest.filter(([x, y]) => x !== a && y !== b);
     this.rest.push([a, b]);

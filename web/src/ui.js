@@ -135,17 +135,28 @@ export class SidePanel {
   }
 }
 
-/** The list of pairs, each in its colour, removable except for the root pair. */
+/**
+ * The list of pairs, each in its colour, removable except for the root pair, and next to it what
+ * the core said of the pairing for stages 3–4: accepted, or refused with the pair and the reason
+ * (that pair is marked in the list).
+ */
 export class PairsList {
-  constructor(list, onRemove) {
+  /**
+   * @param {HTMLElement} list   the <ol> of pairs
+   * @param {HTMLElement} status the line for the core's verdict
+   * @param {(i: number) => void} onRemove  called with the index of the pair to remove
+   */
+  constructor(list, status, onRemove) {
     this.list = list;
+    this.status = status;
+    this.check = { state: 'none' };
     list.addEventListener('click', (event) => {
       const button = event.target.closest('button[data-pair]');
       if (button) onRemove(Number(button.dataset.pair));
     });
   }
 
-  /** pairs: [{a, b, colour, root}] */
+  /** pairs: [{a, b, colour, root, kind}] */
   render(pairs) {
     this.list.replaceChildren(
       ...pairs.map((pair, i) => {
@@ -159,7 +170,7 @@ export class PairsList {
         const b = element('span', 'pair-b', pair.b);
         item.append(swatch, a, arrow, b);
         if (pair.root) {
-          const note = element('span', 'root-note', ' (main roots)');
+          const note = element('span', 'root-note', ` (${pair.kind})`);
           item.append(note);
         } else {
           const remove = element('button');
@@ -173,6 +184,40 @@ export class PairsList {
         return item;
       }),
     );
+    this.markRefused();
+  }
+
+  /**
+   * The core's verdict on the listed pairs: {state: 'none'} (not checked: a side is not
+   * segmented), 'pending', 'ok' with `pairs` (how many major pairs), 'refused' with `message`
+   * and `pair` (index into the list, -1 for none), or 'failed' with `message`.
+   */
+  showCheck(check) {
+    this.check = check;
+    this.status.dataset.state = check.state;
+    const text = {
+      ok: () => `Valid for merging and alignment: ${check.pairs} major pair${check.pairs === 1 ? '' : 's'}`,
+      refused: () => `Refused for merging and alignment: ${check.message}`,
+      failed: () => `The pairs could not be checked: ${check.message}`,
+      pending: () => 'Checking the pairs…',
+    }[check.state];
+    this.status.textContent = text ? text() : '';
+    this.markRefused();
+  }
+
+  markRefused() {
+    const { state, pair = -1, message = '' } = this.check;
+    [...this.list.children].forEach((item, i) => {
+      const refused = state === 'refused' && i === pair;
+      item.classList.toggle('refused', refused);
+      if (refused) {
+        item.setAttribute('aria-invalid', 'true');
+        item.title = message;
+      } else {
+        item.removeAttribute('aria-invalid');
+        item.removeAttribute('title');
+      }
+    });
   }
 }
 
