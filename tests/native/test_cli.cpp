@@ -107,6 +107,33 @@ TEST(Cli, CheckPairsPrintsTheMajorTreeOrRefusesNamingThePair) {
                    "B's segment tree but FrontUpperLeg.L is not an ancestor of Head in A's\n");
 }
 
+TEST(Cli, AlignJsonHasTheContractFieldsAndWritesBothCharactersSpheres) {
+  const std::string pairs = tempPath("root-and-head.json");
+  writeFile(pairs, R"({"pairs": [["Hips", "Body"], ["Head", "Head"]]})");
+  const std::string out = tempPath("aligned.glb");
+  std::filesystem::remove(out);
+  CliRun r = run("align builtin:quadruped builtin:hexapod --pairs " + pairs + " --alpha 0.7 --json --spheres " + out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  for (const char* key : {"major_spheres", "inverted_after_merge", "inverted_after_alignment", "boundary_gap_max",
+                          "seconds", "spheres"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["alpha"], 0.7);
+  EXPECT_EQ(j["major_spheres"], 2);
+  EXPECT_EQ(j["inverted_after_merge"], 0);
+  EXPECT_EQ(j["inverted_after_alignment"], 0);
+  EXPECT_LT(j["boundary_gap_max"].get<double>(), 1e-9);
+  ASSERT_EQ(j["spheres"].size(), 2u);
+  for (const auto& s : j["spheres"])
+    for (const char* key : {"joint_a", "joint_b", "cost", "bone_axis_angle", "rbf_max_displacement"})
+      EXPECT_TRUE(s.contains(key)) << key;
+  std::ifstream f(out, std::ios::binary);
+  const std::string glb(std::istreambuf_iterator<char>(f), {});
+  EXPECT_EQ(glb.substr(0, 4), "glTF");
+  for (const char* node : {"\"name\":\"A:Hips\"", "\"name\":\"B:Body\"", "\"name\":\"A:Head\"", "\"name\":\"B:Head\""})
+    EXPECT_NE(glb.find(node), std::string::npos) << node;
+}
+
 TEST(Cli, UnnamedJointsArePairedByNodeIndex) {
   const std::string path = smtest::corpusFile("cesium_man.glb");
   SM_REQUIRE_CORPUS(path);
@@ -179,6 +206,9 @@ TEST(Cli, FailuresPrintOneErrorLineAndExitTwo) {
   expectError("check-pairs builtin:biped builtin:biped", "check-pairs needs A, B and --pairs P.json");
   expectError("check-pairs builtin:biped builtin:biped --pairs " + junk, "not valid JSON");
   expectError("inspect builtin:dragon", "unknown built-in character 'dragon'");
+  expectError("align builtin:biped builtin:biped", "align needs A, B and --pairs P.json");
+  expectError("align builtin:biped builtin:biped --pairs " + junk, "not valid JSON");
+  expectError("align builtin:biped builtin:biped --pairs x.json --alpha high", "--alpha needs a number, not 'high'");
   smtest::TinyGltfOptions o;
   o.skin = false;
   const std::string still = tempPath("still.gltf");

@@ -14,7 +14,8 @@ nlohmann::json sideJson(const AlignedSphere& s) {
           {"inverted", s.exact.inverted},
           {"area_within_2", s.aligned.figures.areaWithin2},
           {"rbf_max_displacement", s.exact.rbfMaxDisplacement},
-          {"fold_prevention_steps", s.exact.steps > 1 ? s.exact.steps : 0}};
+          {"fold_prevention_steps", s.exact.steps > 1 ? s.exact.steps : 0},
+          {"refined_edges", s.refined}};
 }
 
 nlohmann::json jointNames(const std::vector<int>& joints, const Skeleton& skeleton) {
@@ -45,6 +46,7 @@ nlohmann::json alignmentToJson(const Alignment& alignment, const AlignOptions& o
                        {"bone_axis_determined", ap.boneAxisDetermined},
                        {"rbf_max_displacement", std::max(ap.a.exact.rbfMaxDisplacement, ap.b.exact.rbfMaxDisplacement)},
                        {"boundary_gap", ap.boundaryGap},
+                       {"children_weight", ap.parentWeight},
                        {"boundary_order_kept", ap.boundaryOrderKept},
                        {"fold_prevention_steps", (ap.a.exact.steps > 1 ? ap.a.exact.steps : 0) +
                                                      (ap.b.exact.steps > 1 ? ap.b.exact.steps : 0)},

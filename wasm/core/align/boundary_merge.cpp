@@ -43,6 +43,39 @@ std::vector<double> loopAngles(const PolarFrame& frame, std::span<const Vec3> lo
   return angle;
 }
 
+// Where a loop vertex lies on the character: an edge of the mesh (from, to) and the share along
+// it; a vertex of the mesh is (v, v, 0).
+BoundaryPoint onMesh(const SegmentSphere& sphere, const std::vector<BoundaryPoint>& points, int v) {
+  if (sphere.vertexSource[v] >= 0) return {v, sphere.vertexSource[v], sphere.vertexSource[v], 0};
+  for (const BoundaryPoint& p : points)
+    if (p.vertex == v) return p;
+  throw InvariantError("boundary merge: a loop vertex is neither a mesh vertex nor an inserted point");
+}
+
+// The point at share t from x to y, both on one edge of the mesh.
+BoundaryPoint between(BoundaryPoint x, BoundaryPoint y, double t) {
+  const bool xv = x.from == x.to, yv = y.from == y.to;
+  int from = -1, to = -1;
+  if (xv && yv) {
+    from = x.from, to = y.from;
+  } else {
+    from = xv ? y.from : x.from, to = xv ? y.to : x.to;
+  }
+  auto share = [&](const BoundaryPoint& p) {
+    if (p.from == p.to) {
+      if (p.from == from) return 0.0;
+      if (p.from == to) return 1.0;
+    } else if (p.from == from && p.to == to) {
+      return p.t;
+    } else if (p.from == to && p.to == from) {
+      return 1 - p.t;
+    }
+    throw InvariantError("boundary merge: two neighbours on a loop do not lie on one edge of the character");
+  };
+  const double sx = share(x), sy = share(y);
+  return {-1, from, to, sx + t * (sy - sx)};
+}
+
 struct Item {
   double angle;
   int side;   // 0: A, 1: B
@@ -167,7 +200,9 @@ std::vector<int> insertOnLoop(SegmentSphere& sphere, std::vector<int>& loop, std
       sphere.vertexRole.push_back(sphere.vertexRole[x]);
       sphere.position.push_back((1 - t) * sphere.position[x] + t * sphere.position[y]);
       sphere.sphere.push_back(slerp(sphere.sphere[x], sphere.sphere[y], t));
-      points.push_back({sphere.vertexSource[x], sphere.vertexSource[y], t});
+      BoundaryPoint q = between(onMesh(sphere, points, x), onMesh(sphere, points, y), t);
+      q.vertex = w;
+      points.push_back(q);
       if (vertexSegment) vertexSegment->push_back((*vertexSegment)[x]);
       fresh.push_back(w);
       created[i] = w;

@@ -50,16 +50,19 @@ struct BoundaryMergeOptions {
 std::vector<CommonLoopVertex> mergeLoops(const Vec3& axis, std::span<const Vec3> loopA, std::span<const Vec3> loopB,
                                          const BoundaryMergeOptions& options = {});
 
-/// A vertex inserted on a boundary edge: the point (1 − t)·from + t·to of the character's edge
-/// between the parameterization mesh's vertices `from` and `to`.
+/// A vertex inserted on a boundary edge: local vertex `vertex` of its sphere is the point
+/// (1 − t)·from + t·to of the character's edge between the parameterization mesh's vertices
+/// `from` and `to` (also when it was inserted between earlier inserted vertices of that edge).
 struct BoundaryPoint {
+  int vertex = -1;
   int from = -1, to = -1;
   double t = 0;
 };
 
 /// Inserts points on edges of `loop` (local vertices of `sphere`, the parent loop or a shield's
 /// loop): for each i, at[i] = {u, v, λ} puts a new vertex on the edge u–v (either direction in the
-/// loop) at fraction λ from u, on the sphere (slerp) and in 3D (lerp); several points on one edge
+/// loop) at fraction λ from u, on the sphere (slerp) and in 3D (lerp; u and v may be points
+/// inserted earlier, listed in `points`, on one edge of the character); several points on one edge
 /// go in by increasing distance from its end. Both triangles of the edge are split into fans, with
 /// their roles and sources; the new vertices take u's role and get vertexSource −1. Appends one
 /// BoundaryPoint per new vertex to `points`, and to `vertexSegment` (if not null) u's entry.

@@ -32,22 +32,26 @@ int refineLongEdges(SegmentSphere& sphere, double maxArc, std::vector<int>* vert
     const int T = static_cast<int>(sphere.triangles.size());
     std::vector<std::pair<int, int>> longestOf(T, {-1, -1});
     std::map<std::pair<int, int>, std::array<int, 2>> edges;
+    // Longest by (length, edge): the same total order seen from both triangles of an edge, so
+    // that equal lengths (a regular mesh) do not leave every edge waiting for its neighbour.
+    auto length = [&](const std::pair<int, int>& e) { return arcLength(sphere.sphere[e.first], sphere.sphere[e.second]); };
     for (int t = 0; t < T; ++t) {
-      double best = -1;
+      std::pair<double, std::pair<int, int>> best{-1, {-1, -1}};
       for (int k = 0; k < 3; ++k) {
         const int u = sphere.triangles[t][k], v = sphere.triangles[t][(k + 1) % 3];
-        auto& e = edges.try_emplace(std::minmax(u, v), std::array<int, 2>{-1, -1}).first->second;
+        const std::pair<int, int> key = std::minmax(u, v);
+        auto& e = edges.try_emplace(key, std::array<int, 2>{-1, -1}).first->second;
         e[u < v ? 0 : 1] = t;
-        const double len = arcLength(sphere.sphere[u], sphere.sphere[v]);
-        if (splittable(u, v) && len > best) best = len, longestOf[t] = std::minmax(u, v);
+        if (splittable(u, v)) best = std::max(best, {length(key), key});
       }
+      longestOf[t] = best.second;
     }
     std::vector<uint8_t> touched(T, 0);
     for (const auto& [e, tris] : edges) {
       if (!splittable(e.first, e.second)) continue;
       if (tris[0] < 0 || tris[1] < 0) throw InvariantError("edge refinement: the mesh is not closed");
       if (longestOf[tris[0]] != e || longestOf[tris[1]] != e) continue;
-      if (!(arcLength(sphere.sphere[e.first], sphere.sphere[e.second]) > maxArc)) continue;
+      if (!(length(e) > maxArc)) continue;
       if (touched[tris[0]] || touched[tris[1]]) continue;
       const int u = e.first, v = e.second;
       const Vec3 mid = slerp(sphere.sphere[u], sphere.sphere[v], 0.5);

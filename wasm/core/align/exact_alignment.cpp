@@ -33,29 +33,40 @@ ExactAlignmentStats alignExactly(SegmentSphere& sphere, std::span<const int> bou
   if (!bijective(sphere)) throw InvariantError(what + ": not bijective before the exact alignment");
   std::vector<uint8_t> isBoundary(V, 0);
   std::vector<Vec3> centres, moves;
+  bool near = true;
   for (std::size_t k = 0; k < boundary.size(); ++k) {
     const int v = boundary[k];
     if (v < 0 || v >= V || isBoundary[v]) throw InputError(what + ": a boundary vertex is out of range or repeated");
-    if (!(sphere.sphere[v].dot(targets[k]) > 0)) throw InvariantError(what + ": a boundary target is 90° or more away");
+    if (!(targets[k].norm() > 0.5) || targets[k].dot(sphere.sphere[v]) <= -1 + 1e-12)
+      throw InputError(what + ": a boundary target is not a unit vector or is antipodal to its vertex");
     isBoundary[v] = 1;
     centres.push_back(sphere.sphere[v]);
-    moves.push_back(tangentStepTo(sphere.sphere[v], targets[k]));
+    // The field in one step needs every target within a quarter turn (tangentStepTo is gnomonic).
+    near = near && sphere.sphere[v].dot(targets[k]) > 0.1;
+    moves.push_back(near ? tangentStepTo(sphere.sphere[v], targets[k]) : Vec3::Zero());
   }
-  const RbfDisplacement field(centres, moves, options.rbf);
-  if (!field.fitted()) throw InvariantError(what + ": the RBF system of the exact alignment is singular");
-
   ExactAlignmentStats stats;
-  stats.rbfResidual = field.residual();
   const std::vector<Vec3> start = sphere.sphere;
   std::vector<Vec3> end(V);
-  for (int v = 0; v < V; ++v) {
-    if (isBoundary[v]) continue;
-    end[v] = field.displace(start[v]);
-    stats.rbfMaxDisplacement = std::max(stats.rbfMaxDisplacement, arcLength(start[v], end[v]));
+  auto spanOf = [&](const std::vector<Vec3>& to) {
+    double m = 0;
+    for (int v = 0; v < V; ++v)
+      if (!isBoundary[v]) m = std::max(m, arcLength(start[v], to[v]));
+    return m;
+  };
+  if (near) {
+    const RbfDisplacement field(centres, moves, options.rbf);
+    if (!field.fitted()) throw InvariantError(what + ": the RBF system of the exact alignment is singular");
+    stats.rbfResidual = field.residual();
+    for (int v = 0; v < V; ++v)
+      if (!isBoundary[v]) end[v] = field.displace(start[v]);
+    for (std::size_t k = 0; k < boundary.size(); ++k) end[boundary[k]] = targets[k];
+    stats.rbfMaxDisplacement = spanOf(end);
+    sphere.sphere = end;
+    if (bijective(sphere)) return stats;
+  } else {
+    for (std::size_t k = 0; k < boundary.size(); ++k) end[boundary[k]] = targets[k];
   }
-  for (std::size_t k = 0; k < boundary.size(); ++k) end[boundary[k]] = targets[k];
-  sphere.sphere = end;
-  if (bijective(sphere)) return stats;
 
   // Fold prevention: the boundary along the same paths in steps, the free vertices by the field of
   // each step, relaxed after it.
@@ -70,7 +81,7 @@ ExactAlignmentStats alignExactly(SegmentSphere& sphere, std::span<const int> bou
   prepare.maxSweeps = std::max(prepare.maxSweeps, 50);
   relaxDistortion(sphere, mesh, prepare);
   const std::vector<Vec3> relaxed = sphere.sphere;
-  auto path = [&](int v, double s) { return slerp(start[v], end[v], s); };
+  auto path = [&](int v, double s) { return slerp(start[v], end[v], s); };  // boundary vertices only
   std::vector<Vec3> current = relaxed, trial(V);
   double done = 0, step = 0.5;
   stats.steps = 0;
@@ -108,6 +119,7 @@ ExactAlignmentStats alignExactly(SegmentSphere& sphere, std::span<const int> bou
   }
   for (std::size_t k = 0; k < boundary.size(); ++k) sphere.sphere[boundary[k]] = targets[k];
   sphere.vertexRole = roles;
+  if (!near) stats.rbfMaxDisplacement = spanOf(sphere.sphere);
   stats.inverted = countInverted(sphere);
   if (!bijective(sphere)) throw InvariantError(what + ": not bijective after the exact alignment");
   return stats;

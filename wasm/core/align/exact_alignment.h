@@ -32,20 +32,22 @@ struct ExactAlignmentOptions {
   RbfOptions rbf;
   DistortionRelaxOptions relax{.maxSweeps = 8};  // after each accepted step of the fold prevention
   double minStep = 1e-7;  // in (0, 1): smallest share of the path a step may take before giving up
-  int maxSteps = 2000;    // >= 1: tried steps (accepted or halved) before giving up
+  int maxSteps = 600;     // >= 1: tried steps (accepted or halved) before giving up
   /// Throws InputError naming the first option out of range.
   void validate() const;
 };
 
 struct ExactAlignmentStats {
-  double rbfMaxDisplacement = 0;  // rad: the field's largest move of a non-boundary vertex
+  double rbfMaxDisplacement = 0;  // rad: the field's largest move of a non-boundary vertex (the
+                                  // flow's, when the field could not be used in one step)
   double rbfResidual = 0;         // max |f(c_k) − d_k| of the fit
   int steps = 1;                  // 1: the field alone kept the sphere bijective
   int inverted = 0;               // after (0 unless it threw)
 };
 
-/// Moves boundary[k] of `sphere` to targets[k] (unit vectors within 90° of where they are) and
-/// every other vertex by the field. `what` names the sphere in errors. The sphere must be
+/// Moves boundary[k] of `sphere` to targets[k] (unit vectors, not antipodal to where they are)
+/// and every other vertex by the field — in one step when every target is within about 84° of
+/// its vertex (the field's moves are gnomonic), else by the flow at once. `what` names the sphere in errors. The sphere must be
 /// bijective on entry (InvariantError otherwise). Cost: O(B³) for B boundary vertices (the fit),
 /// O(V·B) for the field, and, when folds are prevented, a few relaxation sweeps per step.
 ExactAlignmentStats alignExactly(SegmentSphere& sphere, std::span<const int> boundary, std::span<const Vec3> targets,

@@ -82,10 +82,58 @@ std::vector<int> topDown(const MajorPairs& major, std::vector<std::vector<int>>&
   return order;
 }
 
-struct Targets {
-  std::vector<int> vertex;
-  std::vector<Vec3> target;
+// The targets of one boundary's common vertices on one sphere, between its two sides (Eq. 6.3's
+// targets, reached half way as §6.2.2 says: weight w = ½ of the way from A's side to B's).
+// Where the two loops nearly coincide (the child sphere, both on the bone axis's circle) a common
+// vertex goes to the point at w between its own two positions. Where they can be far apart (the
+// parent sphere, where the two embeddings placed the child's shield differently), per-vertex
+// points of two monotone sequences on two distant curves can zig-zag, and a loop that folds back
+// on itself has no fold-free embedding; there each common vertex goes to the curve
+// M(s) = the point at w between the two loops at the same share s of their lengths, at
+// s = its shares along A's loop and along B's mixed by w, so the targets run along M in loop
+// order (and w = 0 leaves A's loop where it is, w = 1 B's).
+class HalfwayLoop {
+ public:
+  HalfwayLoop(std::vector<Vec3> a, std::vector<Vec3> b, bool byLength)
+      : a_(std::move(a)), b_(std::move(b)), byLength_(byLength), cumA_(shares(a_)), cumB_(shares(b_)) {}
+  /// The target of the point at fraction f ∈ [0, 1) from common vertex k towards k + 1.
+  Vec3 target(std::size_t k, double f, double w) const {
+    const std::size_t n = a_.size(), next = (k + 1) % n;
+    if (!byLength_) return slerp(slerp(a_[k], a_[next], f), slerp(b_[k], b_[next], f), w);
+    const double s0 = (1 - w) * cumA_[k] + w * cumB_[k], s1 = (1 - w) * cumA_[k + 1] + w * cumB_[k + 1];
+    const double s = s0 + f * (s1 - s0);
+    return slerp(at(a_, cumA_, s), at(b_, cumB_, s), w);
+  }
+
+ private:
+  // Cumulative arc-length shares of the loop's vertices (0 for the first), and 1 at the end.
+  static std::vector<double> shares(const std::vector<Vec3>& l) {
+    std::vector<double> cum{0};
+    for (std::size_t k = 0; k < l.size(); ++k) cum.push_back(cum.back() + arcLength(l[k], l[(k + 1) % l.size()]));
+    for (double& c : cum) c /= cum.back() > 0 ? cum.back() : 1;
+    return cum;
+  }
+  static Vec3 at(const std::vector<Vec3>& l, const std::vector<double>& cum, double s) {
+    const std::size_t k = std::min<std::size_t>(
+        std::upper_bound(cum.begin(), cum.end(), s) - cum.begin() - 1, l.size() - 1);
+    const double span = cum[k + 1] - cum[k];
+    return slerp(l[k], l[(k + 1) % l.size()], span > 0 ? std::clamp((s - cum[k]) / span, 0.0, 1.0) : 0.0);
+  }
+
+  std::vector<Vec3> a_, b_;
+  bool byLength_;
+  std::vector<double> cumA_, cumB_;
 };
+
+// Where a sphere's boundary vertices go: each at point (k, f) of one boundary's HalfwayLoop.
+struct TargetRef {
+  int vertex = -1;
+  int loop = -1;  // index into the HalfwayLoops
+  int k = 0;
+  double f = 0;
+  bool parentLevel = false;  // a child's loop on this sphere: its weight is the sphere's choice
+};
+
 
 }  // namespace
 
@@ -94,6 +142,8 @@ void AlignOptions::validate() const {
   rootRotation.validate();
   boundary.validate();
   exact.validate();
+  if (!(maxEdgeArc >= 0)) throw InputError("alignment option out of range: maxEdgeArc must be >= 0");
+  if (weightTries < 1) throw InputError("alignment option out of range: weightTries must be >= 1");
 }
 
 Alignment alignCharacters(const SphereParameterization& pa, const SphereParameterization& pb, const MajorPairs& major,
@@ -202,7 +252,8 @@ Alignment alignCharacters(const SphereParameterization& pa, const SphereParamete
 
   // Stage 4b: one common loop per boundary, inserted on both sides of it on both spheres, with
   // every common vertex's target half way between its two sides.
-  std::vector<Targets> targets(2 * P);  // [2 · pair + side]
+  std::vector<HalfwayLoop> halfways;
+  std::vector<std::vector<TargetRef>> targets(2 * P);  // [2 · pair + side]
   for (int p : order) {
     if (p == major.root) continue;
     const int parent = major.pairs[p].parent;
@@ -220,25 +271,24 @@ Alignment alignCharacters(const SphereParameterization& pa, const SphereParamete
         mergeLoops(axis, positions(child[0]->sphere, loop[0], Mat3::Identity()),
                    positions(child[1]->sphere, loop[1], Mat3::Identity()), options.boundary);
 
-    // Targets from the positions before any insertion: on the child sphere (level 0) and the
-    // parent sphere (level 1).
-    std::vector<Vec3> target[2];
+    // Each common vertex's two sides on the child sphere (level 0) and the parent sphere (level
+    // 1), from the positions before any insertion.
+    std::vector<Vec3> side[2][2];  // [level][side]
     for (int level = 0; level < 2; ++level) {
       const SegmentSphere* const* on = level == 0 ? child : above;
       const std::vector<int>* idx = level == 0 ? loop : onParent;
-      auto at = [&](int side, int k) { return on[side]->sphere[idx[side][k]]; };
+      auto at = [&](int s, int k) { return on[s]->sphere[idx[s][k]]; };
       for (const CommonLoopVertex& c : common) {
-        Vec3 pa, pb;
-        if (c.a >= 0 && c.b >= 0) {
-          pa = at(0, c.a), pb = at(1, c.b);
-        } else if (c.a >= 0) {
-          pa = at(0, c.a), pb = slerp(at(1, c.first), at(1, c.second), c.lambda);
-        } else {
-          pb = at(1, c.b), pa = slerp(at(0, c.first), at(0, c.second), c.lambda);
-        }
-        target[level].push_back(slerp(pa, pb, 0.5));
+        side[level][0].push_back(c.a >= 0 ? at(0, c.a) : slerp(at(0, c.first), at(0, c.second), c.lambda));
+        side[level][1].push_back(c.b >= 0 ? at(1, c.b) : slerp(at(1, c.first), at(1, c.second), c.lambda));
       }
     }
+    const int halfway = static_cast<int>(halfways.size());  // this boundary's: + level
+    halfways.emplace_back(side[0][0], side[0][1], false);
+    halfways.emplace_back(side[1][0], side[1][1], true);
+    std::vector<Vec3> target[2];
+    for (int level = 0; level < 2; ++level)
+      for (std::size_t k = 0; k < common.size(); ++k) target[level].push_back(halfways[halfway + level].target(k, 0, 0.5));
     // Insert, per side and level, the vertices the side lacks.
     std::vector<int> local[2][2];  // [side][level]: per common vertex, the local vertex
     auto ownerOf = [&](int side, int level) -> AlignedSphere& { return sideOf(level == 0 ? ap : pp, side); };
@@ -293,36 +343,75 @@ Alignment alignCharacters(const SphereParameterization& pa, const SphereParamete
         AlignedSphere& owner = ownerOf(side, level);
         added[side][level] = insertOnLoop(owner.aligned, loopOf(side, level), at, owner.inserted, &owner.vertexSegment);
       }
-    for (int level = 0; level < 2; ++level) {
-      std::vector<Vec3> extraTarget;
-      for (std::size_t i = 0; i < added[0][level].size(); ++i)
-        extraTarget.push_back(slerp(ownerOf(0, level).aligned.sphere[added[0][level][i]],
-                                    ownerOf(1, level).aligned.sphere[added[1][level][i]], 0.5));
+    for (int level = 0; level < 2; ++level)
       for (int side = 0; side < 2; ++side) {
-        Targets& t = targets[2 * (level == 0 ? p : parent) + side];
-        for (std::size_t k = 0; k < E; ++k) t.vertex.push_back(local[side][level][k]), t.target.push_back(target[level][k]);
-        for (std::size_t i = 0; i < added[side][level].size(); ++i)
-          t.vertex.push_back(added[side][level][i]), t.target.push_back(extraTarget[i]);
+        std::vector<TargetRef>& t = targets[2 * (level == 0 ? p : parent) + side];
+        for (std::size_t k = 0; k < E; ++k) t.push_back({local[side][level][k], halfway + level, int(k), 0, level == 1});
+        std::size_t i = 0;
+        for (std::size_t k = 0; k < E; ++k)
+          for (double f : extra[k]) t.push_back({added[side][level][i++], halfway + level, int(k), f, level == 1});
       }
-    }
   }
 
   // Stage 4c: every sphere to its targets (the root pair's children's loops, every other's
-  // parent loop and children's loops), the rest by the RBF field.
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    const int p = order[k];
+  // parent loop and children's loops), the rest by the RBF field. On a sphere with children, both
+  // sides must reach the same targets for the children's loops; half way (w = ½) first, and when
+  // one side cannot get there without a fold, a point nearer to it (that side moving less, the
+  // other more), by bisection on w ∈ [0, 1] (parentWeight records the choice).
+  for (std::size_t n = 0; n < order.size(); ++n) {
+    const int p = order[n];
+    AlignedPair& ap = out.pairs[p];
     for (int side = 0; side < 2; ++side) {
-      AlignedSphere& s = sideOf(out.pairs[p], side);
-      const Targets& t = targets[2 * p + side];
-      const std::string what = "aligning " + sideName(side) + "'s sphere of segment " + std::to_string(s.aligned.segment);
+      AlignedSphere& s = sideOf(ap, side);
       if (options.maxEdgeArc > 0) s.refined = refineLongEdges(s.aligned, options.maxEdgeArc, &s.vertexSegment);
-      if (!t.vertex.empty()) s.exact = alignExactly(s.aligned, t.vertex, t.target, what, options.exact);
+    }
+    auto attempt = [&](int side, double w, SegmentSphere& sphere, ExactAlignmentStats& stats) {
+      const std::vector<TargetRef>& refs = targets[2 * p + side];
+      if (refs.empty()) return true;
+      std::vector<int> vertex;
+      std::vector<Vec3> target;
+      for (const TargetRef& r : refs)
+        vertex.push_back(r.vertex), target.push_back(halfways[r.loop].target(r.k, r.f, r.parentLevel ? w : 0.5));
+      try {
+        stats = alignExactly(sphere, vertex, target,
+                             "aligning " + sideName(side) + "'s sphere of segment " + std::to_string(sphere.segment),
+                             options.exact);
+        return true;
+      } catch (const InvariantError&) {
+        if (children[p].empty()) throw;  // no weight to choose
+        return false;
+      }
+    };
+    double lo = 0, hi = 1, w = 0.5;
+    bool done = false;
+    std::string failure;
+    for (int tries = 0; tries < options.weightTries && !done; ++tries) {
+      SegmentSphere trial[2] = {ap.a.aligned, ap.b.aligned};
+      ExactAlignmentStats stats[2];
+      const bool okA = attempt(0, w, trial[0], stats[0]);
+      const bool okB = okA && attempt(1, w, trial[1], stats[1]);
+      if (okA && okB) {
+        ap.a.aligned = std::move(trial[0]), ap.b.aligned = std::move(trial[1]);
+        ap.a.exact = stats[0], ap.b.exact = stats[1];
+        ap.parentWeight = w;
+        done = true;
+      } else {
+        (okA ? lo : hi) = w;  // A failed: A must move less (smaller w); B failed: B must (larger)
+        w = 0.5 * (lo + hi);
+      }
+    }
+    if (!done)
+      throw InvariantError("aligning the spheres of " + std::string("segments ") + std::to_string(segmentOf(p, 0)) + " (A) and " +
+                           std::to_string(segmentOf(p, 1)) + " (B): no weight between the two sides lets both reach "
+                           "their children's loops without a fold (the two embeddings place those loops too differently)");
+    for (int side = 0; side < 2; ++side) {
+      AlignedSphere& s = sideOf(ap, side);
       s.aligned.figures = SphereFigures{};
       measureSphere(s.aligned);
       s.exact.inverted = s.aligned.figures.inverted;
       out.invertedAfterAlignment += s.exact.inverted;
     }
-    report(progress, "align", double(k + 1) / double(order.size()));
+    report(progress, "align", double(n + 1) / double(order.size()));
   }
 
   // The invariant: corresponding boundaries coincide, in the same cyclic order, on both spheres.

@@ -17,8 +17,18 @@
 //    vertices — with no R⊥ and no parent-space term.
 // Then the exact alignment (§6.2.2) per boundary: one common loop by polar angle (boundary_merge.h),
 // the other side's vertices inserted on each side's boundary edges on both the child sphere and
-// the parent sphere, every common vertex half way between its two sides (the targets of Eq. 6.3)
-// on each sphere, and every other vertex by the RBF field (exact_alignment.h), folds prevented.
+// the parent sphere, common vertices added where a common edge is longer than maxEdgeArc on any
+// of the four spheres, and every common vertex half way between its two sides (the targets of
+// Eq. 6.3; on the parent sphere along the midpoint curve of the two loops, see HalfwayLoop in the
+// .cpp); then long edges are refined (edge_refinement.h) and every other vertex follows the RBF
+// field (exact_alignment.h), folds prevented. When one side of a sphere cannot reach its
+// children's half-way loops without a fold, a point nearer to that side is tried (the weight is
+// reported); if none works, InvariantError names the spheres.
+//
+// Known limit (issue 5): the two characters' stage-2 embeddings can place a child's shield on the
+// parent sphere far apart (a radian and more, also for two characters of one rig), and straight
+// paths between such layouts cross; on the full hand-made pairings of tests/pairs the root
+// spheres then cannot be aligned and this throws.
 //
 // Invariants (checked): after merging and after alignment, every sphere bijective; corresponding
 // boundaries coincide (boundary_gap.h) within 1e-9 rad in the same cyclic order, on the parent
@@ -47,6 +57,8 @@ struct AlignOptions {
   ExactAlignmentOptions exact;
   /// Edges longer than this (rad) are split before the exact alignment (edge_refinement.h); 0: off.
   double maxEdgeArc = 0.2;
+  /// Weights tried per sphere for its children's loops (half way first, then bisection), >= 1.
+  int weightTries = 3;
   /// Throws InputError naming the first option out of range.
   void validate() const;
 };
@@ -73,6 +85,8 @@ struct AlignedPair {
   double cost = 0;
   double boneAxisAngle = 0;      // φ of R⊥ (rad); 0 for the root pair and the piece-wise baseline
   bool boneAxisDetermined = false;
+  /// Where its children's loops went on this pair's spheres: 0 at A's, 1 at B's (½: half way).
+  double parentWeight = 0.5;
   double boundaryGap = 0;        // rad, over this pair's parent boundary on both spheres
   bool boundaryOrderKept = true;
 };

@@ -1,0 +1,313 @@
+// Stage 4 as one pipeline: common boundary loops (boundary_merge.h), the boundary gap check, edge
+// refinement, the exact alignment with its fold prevention, and alignCharacters on real spheres.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "align/align_json.h"
+#include "align/boundary_gap.h"
+#include "align/boundary_merge.h"
+#include "align/edge_refinement.h"
+#include "align/exact_alignment.h"
+#include "align/hierarchical_alignment.h"
+#include "builtin/builtin.h"
+#include "common/error.h"
+#include "pairing/major_pairs.h"
+#include "segment/segment.h"
+#include "sphere/parameterize.h"
+#include "sphere/progressive_mesh.h"
+#include "sphere/sphere_check.h"
+#include "sphere/spherical_geometry.h"
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+const sm::Vec3 X = sm::Vec3::UnitX(), Y = sm::Vec3::UnitY(), Z = sm::Vec3::UnitZ();
+using VR = sm::SegmentSphere::VertexRole;
+using TR = sm::SegmentSphere::TriangleRole;
+
+double degrees(double d) { return d * kPi / 180; }
+
+// The point at polar angle θ on the circle at height −1/3 around +z (the cone base of stage 2).
+sm::Vec3 onCircle(double theta) {
+  const double r = std::sqrt(8.0) / 3;
+  return {r * std::cos(theta), r * std::sin(theta), -1.0 / 3};
+}
+
+// A regular octahedron as a sphere of one segment, its equator (X, Y, −X, −Y) the parent loop:
+// the segment is the north half, the cap the south pole.
+sm::SegmentSphere octahedron() {
+  sm::SegmentSphere s;
+  s.position = {Z, X, Y, -X, -Y, -Z};
+  s.sphere = s.position;
+  s.vertexSource = {0, 1, 2, 3, 4, -1};
+  s.vertexRole = {VR::Own, VR::ParentBoundary, VR::ParentBoundary, VR::ParentBoundary, VR::ParentBoundary, VR::Cap};
+  s.triangles = {{0, 1, 2}, {0, 2, 3}, {0, 3, 4}, {0, 4, 1}, {5, 2, 1}, {5, 3, 2}, {5, 4, 3}, {5, 1, 4}};
+  s.triangleRole = {TR::Own, TR::Own, TR::Own, TR::Own, TR::Cap, TR::Cap, TR::Cap, TR::Cap};
+  s.triangleSource = {0, 1, 2, 3, -1, -1, -1, -1};
+  s.parentLoop = {1, 2, 3, 4};
+  s.cap = 5;
+  return s;
+}
+
+void expectClosedAndBijective(const sm::SegmentSphere& s) {
+  sm::ProgressiveMesh mesh(static_cast<int>(s.sphere.size()), s.triangles);
+  const auto problems = mesh.validate();
+  EXPECT_TRUE(problems.empty()) << problems.front();
+  EXPECT_EQ(sm::countInverted(s), 0);
+  EXPECT_NEAR(sm::coverage(s), 1.0, 1e-9);
+  for (const sm::Vec3& v : s.sphere) EXPECT_NEAR(v.norm(), 1.0, 1e-12);
+}
+
+// An octahedron whose equator carries `perEdge` extra vertices per edge and whose other edges are
+// refined below `maxArc`: a fine sphere with a 4·(perEdge + 1)-vertex boundary loop.
+sm::SegmentSphere fineSphere(int perEdge, double maxArc) {
+  sm::SegmentSphere s = octahedron();
+  std::vector<sm::EdgeInsertion> at;
+  for (int k = 0; k < 4; ++k)
+    for (int i = 1; i <= perEdge; ++i) at.push_back({1 + k, 1 + (k + 1) % 4, double(i) / (perEdge + 1)});
+  std::vector<sm::BoundaryPoint> points;
+  sm::insertOnLoop(s, s.parentLoop, at, points, nullptr);
+  if (maxArc > 0) sm::refineLongEdges(s, maxArc, nullptr);
+  return s;
+}
+
+TEST(BoundaryMerge, CommonLoopByPolarAngleWithHandValues) {
+  // A at 0°, 90°, 180°, 270°; B at 10°, 135°, 185°, 300° (both counter-clockwise about +z).
+  const std::vector<sm::Vec3> a = {onCircle(0), onCircle(degrees(90)), onCircle(degrees(180)), onCircle(degrees(270))};
+  const std::vector<sm::Vec3> b = {onCircle(degrees(10)), onCircle(degrees(135)), onCircle(degrees(185)),
+                                   onCircle(degrees(300))};
+  std::vector<sm::CommonLoopVertex> c = sm::mergeLoops(Z, a, b);
+  // The common loop may start anywhere: start it at a0.
+  const auto start = std::find_if(c.begin(), c.end(), [](const sm::CommonLoopVertex& v) { return v.a == 0; });
+  ASSERT_NE(start, c.end());
+  std::rotate(c.begin(), start, c.end());
+  // a0–b0 (10° apart, under 0.3 of the shorter edge, 70°) and a2–b2 (5° < 0.3 · 50°) become one;
+  // a1–b1 (45° > 0.3 · 50°) and a3–b3 (30° > 0.3 · 70°) are inserted on each other's edges.
+  ASSERT_EQ(c.size(), 6u);
+  auto expect = [&](int i, int ai, int bi, int first, int second, double lambda) {
+    SCOPED_TRACE(i);
+    EXPECT_EQ(c[i].a, ai);
+    EXPECT_EQ(c[i].b, bi);
+    if (ai >= 0 && bi >= 0) return;
+    EXPECT_EQ(c[i].first, first);
+    EXPECT_EQ(c[i].second, second);
+    EXPECT_NEAR(c[i].lambda, lambda, 1e-12);
+  };
+  expect(0, 0, 0, -1, -1, 0);
+  expect(1, 1, -1, 0, 1, 80.0 / 125);  // a1 on B's edge b0 → b1
+  expect(2, -1, 1, 1, 2, 45.0 / 90);   // b1 on A's edge a1 → a2
+  expect(3, 2, 2, -1, -1, 0);
+  expect(4, 3, -1, 2, 3, 85.0 / 115);
+  expect(5, -1, 3, 3, 0, 30.0 / 90);
+  // Loops turning opposite ways cannot share a cyclic order.
+  const std::vector<sm::Vec3> reversed(b.rbegin(), b.rend());
+  EXPECT_THROW(sm::mergeLoops(Z, a, reversed), sm::InvariantError);
+  EXPECT_THROW(sm::mergeLoops(Z, a, b, {.snap = 0.5}), sm::InputError);
+}
+
+TEST(BoundaryMerge, InsertingOnALoopSplitsBothSidesAndKeepsTheMeshBijective) {
+  sm::SegmentSphere s = octahedron();
+  std::vector<sm::BoundaryPoint> points;
+  std::vector<int> segment(6, 7);
+  // Two points on X–Y (given from the far end once, to check the direction), one on −X–−Y.
+  const std::vector<sm::EdgeInsertion> at = {{1, 2, 0.25}, {2, 1, 0.25}, {3, 4, 0.5}};
+  const std::vector<int> made = sm::insertOnLoop(s, s.parentLoop, at, points, &segment);
+  ASSERT_EQ(made, (std::vector<int>{6, 7, 8}));
+  EXPECT_EQ(s.parentLoop, (std::vector<int>{1, 6, 7, 2, 3, 8, 4}));
+  EXPECT_EQ(s.sphere.size(), 9u);
+  EXPECT_EQ(s.triangles.size(), 14u);
+  EXPECT_EQ(segment.size(), 9u);
+  expectClosedAndBijective(s);
+  EXPECT_NEAR(sm::arcLength(s.sphere[1], s.sphere[6]), kPi / 8, 1e-12);
+  EXPECT_NEAR(sm::arcLength(s.sphere[1], s.sphere[7]), 3 * kPi / 8, 1e-12);
+  EXPECT_TRUE(s.position[8].isApprox(sm::Vec3(-0.5, -0.5, 0)));
+  EXPECT_EQ(s.vertexRole[6], VR::ParentBoundary);
+  EXPECT_EQ(s.vertexSource[6], -1);
+  ASSERT_EQ(points.size(), 3u);
+  EXPECT_EQ(points[0].vertex, 6);
+  EXPECT_EQ(points[0].from, 1);
+  EXPECT_EQ(points[0].to, 2);
+  EXPECT_NEAR(points[0].t, 0.25, 1e-15);
+  EXPECT_NEAR(points[1].t, 0.75, 1e-15);
+  // A point between two inserted ones lies on the same edge of the character.
+  const std::vector<sm::EdgeInsertion> inner = {{6, 7, 0.5}};
+  const std::vector<int> mid = sm::insertOnLoop(s, s.parentLoop, inner, points, nullptr);
+  ASSERT_EQ(points.size(), 4u);
+  EXPECT_EQ(points[3].vertex, mid[0]);
+  EXPECT_EQ(points[3].from, 1);
+  EXPECT_EQ(points[3].to, 2);
+  EXPECT_NEAR(points[3].t, 0.5, 1e-15);
+  EXPECT_TRUE(s.position[mid[0]].isApprox(sm::Vec3(0.5, 0.5, 0)));
+  expectClosedAndBijective(s);
+  // Own and cap triangles stay own and cap: 4 + 4 own (the north fan), 4 + 4 cap.
+  EXPECT_EQ(std::count(s.triangleRole.begin(), s.triangleRole.end(), TR::Own), 8);
+  EXPECT_EQ(std::count(s.triangleRole.begin(), s.triangleRole.end(), TR::Cap), 8);
+  std::vector<sm::EdgeInsertion> notOnLoop = {{0, 1, 0.5}};
+  EXPECT_THROW(sm::insertOnLoop(s, s.parentLoop, notOnLoop, points, nullptr), sm::InvariantError);
+}
+
+TEST(BoundaryGap, DistancesToTheOtherPolylineAndTheCyclicOrder) {
+  // Distance to a great arc: across it in its span, to the nearer end beyond it.
+  const sm::Vec3 mid = (X + Y).normalized();
+  EXPECT_NEAR(sm::arcToSegment(std::cos(0.1) * mid + std::sin(0.1) * Z, X, Y), 0.1, 1e-12);
+  EXPECT_NEAR(sm::arcToSegment(sm::Vec3(1, -1, 0).normalized(), X, Y), kPi / 4, 1e-12);
+  std::vector<sm::Vec3> a;
+  for (int i = 0; i < 6; ++i) a.push_back(onCircle(i * kPi / 3));
+  std::vector<sm::Vec3> shifted(a.begin() + 2, a.end());
+  shifted.insert(shifted.end(), a.begin(), a.begin() + 2);
+  sm::BoundaryGap g = sm::boundaryGap(a, shifted);
+  EXPECT_LT(g.gap, 1e-15);
+  EXPECT_TRUE(g.sameOrder);
+  const std::vector<sm::Vec3> reversed(a.rbegin(), a.rend());
+  g = sm::boundaryGap(a, reversed);
+  EXPECT_LT(g.gap, 1e-15);
+  EXPECT_FALSE(g.sameOrder);
+  // One vertex of b lifted off the polyline by 0.01 rad towards the pole at its own place.
+  std::vector<sm::Vec3> lifted = a;
+  const sm::Vec3 up = (Z - Z.dot(a[3]) * a[3]).normalized();
+  lifted[3] = std::cos(0.01) * a[3] + std::sin(0.01) * up;
+  g = sm::boundaryGap(a, lifted);
+  EXPECT_GT(g.gap, 0.009);
+  EXPECT_LT(g.gap, 0.01 + 1e-12);
+  EXPECT_TRUE(g.sameOrder);
+}
+
+TEST(EdgeRefinement, SplitsEveryLongEdgeButTheLoopsAndStaysBijective) {
+  // An octahedron whose equator (the loop) already has edges of π/16: every edge ends <= 0.5.
+  sm::SegmentSphere s = fineSphere(7, 0);
+  const std::vector<int> loop = s.parentLoop;
+  const std::size_t before = s.sphere.size();
+  std::vector<int> segment(before, 3);
+  const int splits = sm::refineLongEdges(s, 0.5, &segment);
+  EXPECT_GT(splits, 0);
+  EXPECT_EQ(s.sphere.size(), before + splits);
+  EXPECT_EQ(segment.size(), s.sphere.size());
+  expectClosedAndBijective(s);
+  for (const auto& t : s.triangles)
+    for (int k = 0; k < 3; ++k) EXPECT_LE(sm::arcLength(s.sphere[t[k]], s.sphere[t[(k + 1) % 3]]), 0.5);
+  EXPECT_EQ(s.parentLoop, loop);  // loop edges are never split
+  // A loop edge longer than the bound stays (its triangles' other edges then stay long too).
+  sm::SegmentSphere coarse = octahedron();
+  sm::refineLongEdges(coarse, 0.5, nullptr);
+  expectClosedAndBijective(coarse);
+  EXPECT_EQ(coarse.parentLoop, (std::vector<int>{1, 2, 3, 4}));
+}
+
+// Twisting the boundary loop of a fine sphere: the loop ends exactly at its targets, the sphere
+// stays bijective, small and large twists alike (the large one needs the fold prevention).
+TEST(ExactAlignment, MovesTheBoundaryExactlyAndNeverFolds) {
+  for (const double twist : {0.05, 0.6, 1.4}) {
+    SCOPED_TRACE(twist);
+    sm::SegmentSphere s = fineSphere(7, 0.3);
+    ASSERT_EQ(s.parentLoop.size(), 32u);
+    const Eigen::AngleAxisd turn(twist, Z);
+    std::vector<sm::Vec3> targets;
+    for (int v : s.parentLoop) targets.push_back(turn * s.sphere[v]);
+    const sm::ExactAlignmentStats st = sm::alignExactly(s, s.parentLoop, targets, "twisted sphere");
+    expectClosedAndBijective(s);
+    for (std::size_t k = 0; k < targets.size(); ++k) EXPECT_LT((s.sphere[s.parentLoop[k]] - targets[k]).norm(), 1e-15);
+    EXPECT_LT(st.rbfResidual, 1e-9);
+    EXPECT_GT(st.rbfMaxDisplacement, 0.0);
+    EXPECT_EQ(st.inverted, 0);
+    EXPECT_EQ(st.steps, 1);  // a turn about the loop's axis is in the field's linear part
+  }
+}
+
+// A wave along the loop (tangential and in latitude): at amplitude 0.9 the field alone folds
+// triangles next to the loop, and the flow with relaxation reaches the same targets without.
+TEST(ExactAlignment, PreventsTheFoldsOfTheFieldOnAWavyLoop) {
+  for (const double amplitude : {0.3, 0.9}) {
+    SCOPED_TRACE(amplitude);
+    sm::SegmentSphere s = fineSphere(7, 0.3);
+    std::vector<sm::Vec3> targets;
+    for (int v : s.parentLoop) {
+      const double theta = std::atan2(s.sphere[v].y(), s.sphere[v].x());
+      const double azimuth = theta + 0.3 * std::sin(3 * theta), latitude = amplitude * std::sin(2 * theta);
+      targets.emplace_back(std::cos(latitude) * std::cos(azimuth), std::cos(latitude) * std::sin(azimuth),
+                           std::sin(latitude));
+    }
+    const sm::ExactAlignmentStats st = sm::alignExactly(s, s.parentLoop, targets, "wavy loop");
+    expectClosedAndBijective(s);
+    for (std::size_t k = 0; k < targets.size(); ++k) EXPECT_LT((s.sphere[s.parentLoop[k]] - targets[k]).norm(), 1e-15);
+    if (amplitude < 0.5) EXPECT_EQ(st.steps, 1);  // the field alone
+    else EXPECT_GT(st.steps, 1);                  // the fold prevention
+  }
+}
+
+TEST(ExactAlignment, RefusesTargetsNoEmbeddingCanReach) {
+  // The loop mirrored (y → −y) runs the other way round: every embedding with it inverts.
+  sm::SegmentSphere s = fineSphere(3, 0.4);
+  std::vector<sm::Vec3> targets;
+  const Eigen::AngleAxisd turn(0.3, Z);  // (not antipodal anywhere)
+  for (int v : s.parentLoop) targets.push_back(turn * sm::Vec3(s.sphere[v].x(), -s.sphere[v].y(), s.sphere[v].z()));
+  sm::ExactAlignmentOptions o;
+  o.maxSteps = 60;
+  EXPECT_THROW(sm::alignExactly(s, s.parentLoop, targets, "mirrored", o), sm::InvariantError);
+  EXPECT_THROW(sm::alignExactly(s, s.parentLoop, std::vector<sm::Vec3>(3, X), "short"), sm::InputError);
+}
+
+// The whole of stages 3–4 on the built-in biped and quadruped, with the root segments and the
+// heads as the major pairs (every other segment merged into the root's sphere), by Alg. 6.
+// (The full pairings of tests/pairs, and the piece-wise baseline even on this one, stop on the
+// root spheres: the two embeddings place the shields too differently there; see the issue notes.)
+TEST(AlignCharacters, BuiltinBipedAndQuadrupedMergeAndAlignWithCoincidentBoundaries) {
+  const sm::Character a = sm::builtinCharacter("biped").make();
+  const sm::Character b = sm::builtinCharacter("quadruped").make();
+  const sm::Segmentation segA = sm::segmentCharacter(a), segB = sm::segmentCharacter(b);
+  const sm::Pairing pairing = sm::pairingFromJson(
+      nlohmann::json::parse(R"({"pairs": [["Hips", "Hips"], ["Head", "Head"]]})"), a.skeleton, b.skeleton);
+  const sm::MajorPairs major = sm::validateMajorPairs(pairing, a, segA, b, segB);
+  const sm::SphereParameterization pa = sm::parameterizeHierarchical(a, segA);
+  const sm::SphereParameterization pb = sm::parameterizeHierarchical(b, segB);
+  const sm::AlignOptions options;
+  std::vector<std::string> stages;
+  const sm::Alignment al = sm::alignCharacters(pa, pb, major, options, [&](std::string_view stage, double) {
+    if (stages.empty() || stages.back() != stage) stages.emplace_back(stage);
+  });
+  EXPECT_EQ(stages, (std::vector<std::string>{"merge A", "merge B", "align"}));
+  ASSERT_EQ(al.pairs.size(), 2u);
+  EXPECT_EQ(al.invertedAfterMerge, 0);
+  EXPECT_EQ(al.invertedAfterAlignment, 0);
+  EXPECT_LT(al.boundaryGapMax, 1e-9);
+  EXPECT_TRUE(al.boundaryOrderKept);
+  for (const sm::AlignedPair& p : al.pairs)
+    for (const sm::AlignedSphere* s : {&p.a, &p.b}) {
+      expectClosedAndBijective(s->aligned);
+      EXPECT_EQ(s->vertexSegment.size(), s->aligned.sphere.size());
+      EXPECT_NEAR((s->rotation * s->rotation.transpose() - sm::Mat3::Identity()).norm(), 0.0, 1e-12);
+      EXPECT_NEAR(s->rotation.determinant(), 1.0, 1e-12);
+    }
+  // A's spheres are not rotated; the head pair's parent loops coincide vertex for vertex, each
+  // side holding its own vertices and the other's.
+  const sm::AlignedPair& head = al.pairs[1];
+  EXPECT_TRUE(head.a.rotation.isIdentity());
+  EXPECT_TRUE(head.boneAxisDetermined);
+  ASSERT_EQ(head.a.aligned.parentLoop.size(), head.b.aligned.parentLoop.size());
+  EXPECT_GE(head.a.aligned.parentLoop.size(), head.a.merged.sphere.parentLoop.size());
+  EXPECT_GE(head.a.aligned.parentLoop.size(), head.b.merged.sphere.parentLoop.size());
+  // Every inserted vertex lies on an edge of its character, where its 3D position says.
+  for (const auto& [side, param] : {std::pair{&head.a, &pa}, std::pair{&head.b, &pb}})
+    for (const sm::BoundaryPoint& q : side->inserted) {
+      ASSERT_GE(q.from, 0);
+      ASSERT_GE(q.to, 0);
+      EXPECT_GE(q.t, 0.0);
+      EXPECT_LE(q.t, 1.0);
+      const sm::Vec3 expected = (1 - q.t) * param->mesh.positions[q.from] + q.t * param->mesh.positions[q.to];
+      EXPECT_LT((side->aligned.position[q.vertex] - expected).norm(), 1e-12);
+    }
+  const nlohmann::json j = sm::alignmentToJson(al, options, a.skeleton, b.skeleton);
+  EXPECT_EQ(j["mode"], "hierarchical");
+  EXPECT_EQ(j["major_spheres"], 2);
+  EXPECT_EQ(j["spheres"][1]["joint_a"], "Head");
+  EXPECT_EQ(j["spheres"][1]["parent_b"], "Hips");
+  EXPECT_TRUE(j["spheres"][0]["parent_a"].is_null());
+  EXPECT_FALSE(j["spheres"][0]["merged_a"].empty());
+  // A single sphere has no hierarchy to align.
+  sm::SphereParameterization single = pa;
+  single.mode = sm::SphereParameterization::Mode::SingleSphere;
+  EXPECT_THROW(sm::alignCharacters(single, pb, major), sm::InputError);
+}
+
+}  // namespace
