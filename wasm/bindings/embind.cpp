@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "align/align_json.h"
+#include "align/hierarchical_alignment.h"
 #include "common/error.h"
 #include "io/gltf_load.h"
 #include "io/summary.h"
@@ -56,6 +58,7 @@ class Core {
       target.character = std::move(c);
       target.segmentation.reset();
       target.param.reset();
+      alignment_.reset();  // it aligned the previous character
       return json{{"ok", true}, {"summary", summary}}.dump();
     });
   }
@@ -71,6 +74,7 @@ class Core {
       Slot& target = slotOf(slot);
       target.segmentation = std::move(seg);
       target.param.reset();  // it covered the previous segmentation
+      alignment_.reset();
       return json{{"ok", true}, {"segmentation", j}}.dump();
     });
   }
@@ -97,6 +101,7 @@ class Core {
         throw sm::InputError("character " + slot + " has no segmentation to parameterize (segment it first)");
       }
       target.param.reset();
+      alignment_.reset();  // it aligned the previous spheres
       return keepParam(target, c, sm::parameterizeHierarchical(c, *target.segmentation, {}, progressOf(progress)));
     });
   }
@@ -111,6 +116,7 @@ class Core {
       const sm::Character& c = loaded(slot);
       Slot& target = slotOf(slot);
       target.param.reset();
+      alignment_.reset();
       return keepParam(target, c, sm::parameterizeSingleSphere(c, {}, progressOf(progress)));
     });
   }
@@ -205,6 +211,63 @@ class Core {
     });
   }
 
+  /// Stages 3–4 on slots A and B: merges their spheres by the pairing (its text form, validated
+  /// by validateMajorPairs) and aligns them (alignCharacters) with options {"alpha", "beta",
+  /// "piecewise"} (each optional; defaults 0.8, 0.2, false). Needs both slots segmented and
+  /// parameterized hierarchically (Parameterize, not the single sphere). Answers {"ok": true,
+  /// "align": <spheremorph align --json>} and keeps the result for alignSpheres, or {"ok": false,
+  /// "error": ...} (a missing stage, bad options, an invariant the alignment broke) keeping the
+  /// previous result; a refused pairing answers as checkPairs does, with "pair". Progress: stages "merge A", "merge B", "align". Cost: that of the CLI.
+  std::string align(const std::string& pairingJson, const std::string& optionsJson, const emscripten::val& progress) {
+    return guarded([&] {
+      requireBoth();
+      for (const Slot* s : {&a_, &b_}) {
+        const std::string name = s == &a_ ? "A" : "B";
+        if (!s->segmentation) throw sm::InputError("character " + name + " is not segmented (segment it first)");
+        if (!s->param) throw sm::InputError("character " + name + " has no spheres (run Parameterize on " + name + " first)");
+        if (s->param->mode != sm::SphereParameterization::Mode::Hierarchical) {
+          throw sm::InputError("character " + name + " has a single sphere; alignment needs one sphere per segment (run Parameterize on " + name + ")");
+        }
+      }
+      const sm::AlignOptions options = alignOptionsFromJson(optionsJson);
+      json j = json::parse(pairingJson, nullptr, false);
+      if (j.is_discarded()) throw sm::InputError("pairing is not valid JSON");
+      const sm::Character &a = *a_.character, &b = *b_.character;
+      std::optional<sm::MajorPairs> checked;
+      try {
+        const sm::Pairing p = sm::pairingFromJson(j, a.skeleton, b.skeleton);
+        checked = sm::validateMajorPairs(p, a, *a_.segmentation, b, *b_.segmentation);
+      } catch (const sm::PairingError& e) {
+        return json{{"ok", false}, {"error", e.what()}, {"pair", e.pair}}.dump();
+      }
+      const sm::MajorPairs& major = *checked;
+      sm::Alignment result = sm::alignCharacters(*a_.param, *b_.param, major, options, progressOf(progress));
+      json out = sm::alignmentToJson(result, options, a.skeleton, b.skeleton);
+      alignment_ = std::move(result);
+      return json{{"ok", true}, {"align", out}}.dump();
+    });
+  }
+
+  /// Pair `pair`'s spheres of the last alignment (in alignSpheres' pairing order), in the pair's
+  /// frame (A's sphere frame), as fresh typed arrays: {frame: Float32Array(9) column-major, A's
+  /// sphere frame (bind direction = frame · point), a: side, b: side}, per side {before:
+  /// Float32Array(3V) the merged sphere after the rigid alignment (rotation · merged point), before
+  /// the exact alignment; beforeIndices: Uint32Array its own triangles; beforeBoundary: Uint32Array
+  /// vertex pairs, the edges of its boundary loops (parent loop, shields' loops); after,
+  /// afterIndices, afterBoundary: the same after the exact alignment (with the other side's
+  /// boundary vertices inserted)}; null without an alignment or for a pair out of range.
+  emscripten::val alignSpheres(int pair) {
+    if (!alignment_ || pair < 0 || pair >= static_cast<int>(alignment_->pairs.size())) return emscripten::val::null();
+    const sm::AlignedPair& ap = alignment_->pairs[pair];
+    const sm::SegmentSphere& frameOf = ap.a.merged.sphere;
+    std::vector<float> frame(frameOf.frame.data(), frameOf.frame.data() + 9);  // Eigen stores column-major
+    emscripten::val out = emscripten::val::object();
+    out.set("frame", copyOut("Float32Array", frame));
+    out.set("a", alignedSide(ap.a));
+    out.set("b", alignedSide(ap.b));
+    return out;
+  }
+
  private:
   /// A character slot: the loaded character, its last segmentation and that one's spheres.
   struct Slot {
@@ -218,6 +281,54 @@ class Core {
     json j = sm::sphereParameterizationToJson(p, c.skeleton);
     target.param = std::move(p);
     return json{{"ok", true}, {"param", j}}.dump();
+  }
+  /// AlignOptions from {"alpha", "beta", "piecewise"} (each optional), validated.
+  static sm::AlignOptions alignOptionsFromJson(const std::string& text) {
+    json j = json::parse(text.empty() ? "{}" : text, nullptr, false);
+    if (j.is_discarded() || !j.is_object()) throw sm::InputError("align options are not a JSON object");
+    sm::AlignOptions options;
+    for (auto [key, target] : {std::pair{"alpha", &options.boneAxis.alpha}, std::pair{"beta", &options.boneAxis.beta}}) {
+      if (!j.contains(key)) continue;
+      if (!j[key].is_number()) throw sm::InputError(std::string("align option ") + key + " must be a number");
+      *target = j[key].get<double>();
+    }
+    if (j.contains("piecewise")) {
+      if (!j["piecewise"].is_boolean()) throw sm::InputError("align option piecewise must be true or false");
+      options.piecewise = j["piecewise"].get<bool>();
+    }
+    options.validate();
+    return options;
+  }
+  /// A sphere's own triangles (local vertex triples) and its boundary loops' edges (vertex pairs).
+  static std::pair<std::vector<uint32_t>, std::vector<uint32_t>> ownAndBoundary(const sm::SegmentSphere& s) {
+    std::vector<uint32_t> own, boundary;
+    for (std::size_t t = 0; t < s.triangles.size(); ++t) {
+      if (s.triangleRole[t] != sm::SegmentSphere::TriangleRole::Own) continue;
+      own.insert(own.end(), {uint32_t(s.triangles[t][0]), uint32_t(s.triangles[t][1]), uint32_t(s.triangles[t][2])});
+    }
+    auto addLoop = [&](const std::vector<int>& loop) {
+      for (std::size_t k = 0; loop.size() > 1 && k < loop.size(); ++k) {
+        boundary.insert(boundary.end(), {uint32_t(loop[k]), uint32_t(loop[(k + 1) % loop.size()])});
+      }
+    };
+    addLoop(s.parentLoop);
+    for (const sm::SegmentSphere::Shield& shield : s.shields) addLoop(shield.loop);
+    return {own, boundary};
+  }
+  /// One side of alignSpheres: before (rigidly aligned merged sphere) and after (exactly aligned).
+  static emscripten::val alignedSide(const sm::AlignedSphere& side) {
+    std::vector<sm::Vec3> before(side.merged.sphere.sphere.size());
+    for (std::size_t v = 0; v < before.size(); ++v) before[v] = side.rotation * side.merged.sphere.sphere[v];
+    emscripten::val out = emscripten::val::object();
+    auto [beforeOwn, beforeLoops] = ownAndBoundary(side.merged.sphere);
+    auto [afterOwn, afterLoops] = ownAndBoundary(side.aligned);
+    out.set("before", copyOut("Float32Array", flatten(before)));
+    out.set("beforeIndices", copyOut("Uint32Array", beforeOwn));
+    out.set("beforeBoundary", copyOut("Uint32Array", beforeLoops));
+    out.set("after", copyOut("Float32Array", flatten(side.aligned.sphere)));
+    out.set("afterIndices", copyOut("Uint32Array", afterOwn));
+    out.set("afterBoundary", copyOut("Uint32Array", afterLoops));
+    return out;
   }
   Slot& slotOf(const std::string& slot) {
     if (slot == "A") return a_;
@@ -275,6 +386,7 @@ class Core {
   }
 
   Slot a_, b_;
+  std::optional<sm::Alignment> alignment_;  // of the slots' current spheres
 };
 
 }  // namespace
@@ -285,6 +397,8 @@ EMSCRIPTEN_BINDINGS(spheremorph) {
       .function("load", &Core::load)
       .function("suggestPairs", &Core::suggestPairs)
       .function("checkPairs", &Core::checkPairs)
+      .function("align", &Core::align)
+      .function("alignSpheres", &Core::alignSpheres)
       .function("segment", &Core::segment)
       .function("segmentMesh", &Core::segmentMesh)
       .function("param", &Core::param)
