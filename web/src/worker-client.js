@@ -113,4 +113,15 @@ export class WorkerClient {
   checkPairs(pairing) {
     return this.request((id) => Request.checkPairs(id, pairing));
   }
+
+  /**
+   * Merges and aligns both slots' spheres by a pairing (stages 3–4; both slots parameterized),
+   * options {alpha, beta, piecewise}; resolves with {ok: true, align, spheres} (see
+   * worker-protocol.js) or a refusal of the pairing {ok: false, error, pair}; rejects with the
+   * core's error (a slot without spheres, bad options, a fold). Progress stages: "merge A",
+   * "merge B", "align".
+   */
+  align(pairing, options, onProgress) {
+    return this.request((id) => Request.align(id, pairing, options), onProgress);
+  }
 }

@@ -7,10 +7,13 @@
 //   {type: 'segment', id, slot: 'A'|'B'}                                  (segments the loaded character)
 //   {type: 'param', id, slot: 'A'|'B'}                                    (spheres of its last segmentation)
 //   {type: 'param-single', id, slot: 'A'|'B'}                             (the whole character as one sphere)
+//   {type: 'align', id, pairing: {pairs}, options: {alpha, beta, piecewise}} (stages 3–4 on both
+//                                                     slots' spheres; needs both parameterized)
 // worker -> page
 //   {type: 'ready'}                                   the core is instantiated; requests may flow
 //   {type: 'progress', id, stage: string, fraction}   fraction in [0, 1]; param's stages are
-//                                                     "sphere <joint>", one per segment
+//                                                     "sphere <joint>", one per segment;
+//                                                     align's "merge A", "merge B", "align"
 //   {type: 'result', id, result}                      load: the summary; suggest-pairs: the
 //                                                     pairing (fitted to the segment trees
 //                                                     when both slots are segmented);
@@ -26,7 +29,12 @@
 //                                                     areaDistortion per triangle; spheres[i]:
 //                                                     segment i's sphere, see Core::sphereMesh);
 //                                                     param-single: the same with one sphere
-//                                                     (param.mode "single-sphere")
+//                                                     (param.mode "single-sphere");
+//                                                     align: {ok: true, align, spheres} (align:
+//                                                     the CLI's `align --json`; spheres[i]: pair
+//                                                     i's spheres before and after the exact
+//                                                     alignment, see Core::alignSpheres), or a
+//                                                     refusal of the pairing as check-pairs's
 //   {type: 'error', id, message}                      the request failed (id null: the core did
 //                                                     not start); the slot keeps what it had
 // Requests are answered in the order they were sent. `id` is a positive integer chosen by the page.
@@ -40,6 +48,7 @@ export const Request = Object.freeze({
   segment: (id, slot) => ({ type: 'segment', id, slot }),
   param: (id, slot) => ({ type: 'param', id, slot }),
   paramSingle: (id, slot) => ({ type: 'param-single', id, slot }),
+  align: (id, pairing, options) => ({ type: 'align', id, pairing, options }),
 });
 
 export const Reply = Object.freeze({
@@ -63,6 +72,10 @@ export function requestProblem(msg) {
       return '';
     case 'check-pairs':
       if (!msg.pairing || !Array.isArray(msg.pairing.pairs)) return 'check-pairs: pairing needs a pairs array';
+      return '';
+    case 'align':
+      if (!msg.pairing || !Array.isArray(msg.pairing.pairs)) return 'align: pairing needs a pairs array';
+      if (!msg.options || typeof msg.options !== 'object') return 'align: options must be an object';
       return '';
     case 'segment':
     case 'param':

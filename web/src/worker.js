@@ -1,7 +1,7 @@
 // The core worker: runs the C++ core (WASM, Embind) off the page's thread.
 // It parses characters with the same loader as the command line and answers with summaries and
-// pairings, with segmentations and spherical parameterizations (JSON plus typed arrays,
-// transferred); see worker-protocol.js for the messages.
+// pairings, with segmentations, spherical parameterizations and alignments (JSON plus typed
+// arrays, transferred); see worker-protocol.js for the messages.
 import createSphereMorph from '../generated/spheremorph.mjs';
 import wasmUrl from '../generated/spheremorph.wasm?url';
 import { Reply, requestProblem } from './worker-protocol.js';
@@ -26,7 +26,7 @@ function unwrap(text, field) {
 }
 
 /**
- * check-pairs: a refusal of the pairing (a message naming a pair, and its index) is an answer,
+ * check-pairs and align: a refusal of the pairing (a message naming a pair, and its index) is an answer,
  * not a failure; any other {ok: false} (no characters, bad JSON) throws like unwrap.
  */
 function verdict(text) {
@@ -67,6 +67,21 @@ function arraysOf(mesh, keys, what) {
 
 const buffersOf = (arrays) => Object.values(arrays).map((a) => a.buffer);
 
+const ALIGN_SIDE_ARRAYS = ['before', 'beforeIndices', 'beforeBoundary', 'after', 'afterIndices', 'afterBoundary'];
+
+/** Pair i's spheres of the alignment the core kept, checked: {frame, a, b} (see Core::alignSpheres). */
+function alignedPair(i) {
+  const pair = core.alignSpheres(i);
+  if (!pair || !ArrayBuffer.isView(pair.frame)) throw new Error(`the core kept no spheres of aligned pair ${i}`);
+  return { frame: pair.frame, a: arraysOf(pair.a, ALIGN_SIDE_ARRAYS, `pair ${i}'s sphere of A`), b: arraysOf(pair.b, ALIGN_SIDE_ARRAYS, `pair ${i}'s sphere of B`) };
+}
+
+/** An align answer with every pair's spheres: {result: {ok: true, align, spheres}, transfer}. */
+function withAlignedSpheres(align) {
+  const spheres = align.spheres.map((_, i) => alignedPair(i));
+  return { result: { ok: true, align, spheres }, transfer: spheres.flatMap((s) => [s.frame.buffer, ...buffersOf(s.a), ...buffersOf(s.b)]) };
+}
+
 /** A param answer with the meshes the core kept for it: {result: {param, mesh, spheres}, transfer}. */
 function withSpheres(slot, param) {
   const mesh = arraysOf(core.paramMesh(slot), PARAM_MESH_ARRAYS, 'parameterized mesh');
@@ -94,6 +109,10 @@ function handle(msg) {
       return { result: unwrap(core.suggestPairs(), 'pairing') };
     case 'check-pairs':
       return { result: verdict(core.checkPairs(JSON.stringify(msg.pairing))) };
+    case 'align': {
+      const answer = verdict(core.align(JSON.stringify(msg.pairing), JSON.stringify(msg.options), progressOf(msg.id)));
+      return answer.ok ? withAlignedSpheres(answer.align) : { result: answer };
+    }
     default:
       throw new Error(`unknown request type ${msg.type}`);
   }
