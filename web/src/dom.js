@@ -1,4 +1,5 @@
-// The one DOM helper the panels share: an element with a class and, optionally, its text.
+// The DOM helpers the panels share: an element with a class and, optionally, its text, and a
+// progress line.
 
 /** Creates `<tag class="className">text</tag>`; an empty class or absent text is left out. */
 export function element(tag, className = '', text) {
@@ -6,4 +7,28 @@ export function element(tag, className = '', text) {
   if (className) node.className = className;
   if (text !== undefined) node.textContent = text;
   return node;
+}
+
+/**
+ * A progress line: an element holding a text span and a <progress>, hidden when idle. With
+ * `percent`, the text is "<stage>: N%"; otherwise the stage alone.
+ */
+export class ProgressLine {
+  constructor(root, { percent = true } = {}) {
+    this.root = root;
+    this.text = root.querySelector('span');
+    this.bar = root.querySelector('progress');
+    this.percent = percent;
+  }
+
+  /** stage: what runs; fraction done, in [0, 1]. */
+  show(stage, fraction) {
+    this.root.hidden = false;
+    this.text.textContent = this.percent ? `${stage}: ${Math.round(100 * fraction)}%` : stage;
+    this.bar.value = fraction;
+  }
+
+  hide() {
+    this.root.hidden = true;
+  }
 }

@@ -1,6 +1,7 @@
 // The stage-2 controls of one side: the Parameterize button, the progress line naming the segment
 // whose sphere is being made (the core works leaf to root, one segment at a time), and the totals
 // of the result (Eq. 7.2 figures, inverted triangles, time). Text is set with textContent only.
+import { ProgressLine } from './dom.js';
 
 const percent = (fraction) => `${(100 * fraction).toFixed(1)}%`;
 
@@ -25,9 +26,7 @@ export class SpherePanel {
   constructor(root, onRun) {
     const $ = (selector) => root.querySelector(selector);
     this.button = $('.param-button');
-    this.progress = $('.param-progress');
-    this.stage = $('.param-stage');
-    this.bar = $('.param-progress progress');
+    this.progress = new ProgressLine($('.param-progress'));
     this.status = $('.param-status');
     this.button.addEventListener('click', () => onRun());
     this.clear();
@@ -42,7 +41,7 @@ export class SpherePanel {
   clear(text = '') {
     this.status.dataset.state = 'none';
     this.status.textContent = text;
-    this.progress.hidden = true;
+    this.progress.hide();
   }
 
   /** The request is on its way; the core may still be busy with an earlier one. */
@@ -54,19 +53,17 @@ export class SpherePanel {
 
   /** stage: the core's ("sphere <joint>"); fraction of all triangles done, in [0, 1]. */
   showProgress(stage, fraction) {
-    this.progress.hidden = false;
-    this.stage.textContent = `${stage}: ${Math.round(100 * fraction)}%`;
-    this.bar.value = fraction;
+    this.progress.show(stage, fraction);
   }
 
   done(param) {
-    this.progress.hidden = true;
+    this.progress.hide();
     this.status.dataset.state = 'ready';
     this.status.textContent = describeTotals(param);
   }
 
   failed(reason) {
-    this.progress.hidden = true;
+    this.progress.hide();
     this.status.dataset.state = 'failed';
     this.status.textContent = `spheres unavailable: ${reason}`;
   }

@@ -3,7 +3,7 @@
 import { JointTree } from './joint-tree.js';
 import { SegmentTree } from './segment-tree.js';
 import { BUILTINS, describeSource } from './sources.js';
-import { element } from './dom.js';
+import { ProgressLine, element } from './dom.js';
 
 /** The error area: messages stay until dismissed (the newest few are kept). */
 export class ErrorArea {
@@ -44,9 +44,7 @@ export class SidePanel {
     this.file = $('.file-input');
     this.sourceLabel = $('.source-label');
     this.clip = $('.clip-select');
-    this.progress = $('.progress');
-    this.progressStage = $('.progress-stage');
-    this.progressBar = $('.progress progress');
+    this.progress = new ProgressLine($('.progress'), { percent: false });
     this.summary = $('.summary');
     this.tree = new JointTree($('.joint-tree'), onSelectJoint);
     this.segmentTree = new SegmentTree($('.segment-tree'), { onHover: onHoverSegment, onClick: onClickSegment });
@@ -83,13 +81,11 @@ export class SidePanel {
   }
 
   showProgress(stage, fraction) {
-    this.progress.hidden = false;
-    this.progressStage.textContent = stage;
-    this.progressBar.value = fraction;
+    this.progress.show(stage, fraction);
   }
 
   hideProgress() {
-    this.progress.hidden = true;
+    this.progress.hide();
   }
 
   /** Shows the list of a tab: 'joints' or 'segments'. */
