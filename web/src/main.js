@@ -1,6 +1,8 @@
 // The SphereMorph page: two characters side by side, their skeletons, the joint pairing between
-// them, their segments and the segments' spheres. This module wires the others together and owns
-// the page's state.
+// them, their segments, the segments' spheres and the alignment of the spheres by the pairs. This
+// module wires the others together and owns the page's state.
+import { AlignPanel } from './align-panel.js';
+import { AlignView } from './align-view.js';
 import { CharacterView, parseGltf } from './character-view.js';
 import { distortionClasses, distortionColours, distortionGradientCss } from './distortion-colours.js';
 import { Pairing } from './pairing.js';
@@ -52,6 +54,13 @@ let restoring = true;
 let coreReady = false;
 let segmentsShown = false;
 let distortionShown = false;
+/**
+ * The alignment of both sides' spheres (stages 3–4): state 'none'|'running'|'ready'|'failed';
+ * result: the worker's {align, spheres}; params: the sides' sphere answers it aligned (a result
+ * for spheres replaced meanwhile is dropped); shown: the pair in the view (-1: none).
+ */
+const noAlignment = () => ({ state: 'none', result: null, params: null, reason: '', shown: -1 });
+let alignment = noAlignment();
 
 const jointName = (side, j) => sides[side].summary.skeleton[j].name;
 const hasJoint = (side) => (name) => Boolean(sides[side].view?.jointByName.has(name));
@@ -124,6 +133,12 @@ const panels = Object.fromEntries(
 const spherePanels = Object.fromEntries(
   SIDES.map((side) => [side, new SpherePanel($(`#side-${side} .sphere-stage`), () => parameterize(side))]),
 );
+
+const alignPanel = new AlignPanel($('#align-panel'), $('#align-figure'), {
+  onRun: (options) => align(options),
+  onPick: (i) => showAlignedPair(i),
+  onPhase: () => showAlignedPair(alignment.shown),
+});
 
 const pairsList = new PairsList($('#pairs-list'), $('#pair-check'), (i) => {
   try {
@@ -198,6 +213,7 @@ function updateButtons() {
     spherePanels[side].setEnabled(coreReady && s.seg.state === 'ready' && s.sphere.state !== 'running');
   }
   distortionToggle.disabled = !SIDES.some((side) => sides[side].sphere.state === 'ready');
+  alignPanel.setEnabled(coreReady && bothSegmented() && pendingLoads === 0 && alignment.state !== 'running');
 }
 
 // ---- loading -----------------------------------------------------------------------------
@@ -449,6 +465,7 @@ function clearSpheres(side) {
   s.view?.setDistortion(null);
   sphereViews[side]?.setSpheres([]);
   spherePanels[side].clear();
+  clearAlignment();
   showSphereStrip();
   updateButtons();
 }
@@ -460,9 +477,10 @@ const rootSegment = (info) => Math.max(0, info.segments.findIndex((x) => x.paren
  * Asks the core for a side's spheres (stage 2, on its current segmentation), showing which
  * segment it is on; then the sphere view, the heat map and the totals. Runs after the side's
  * pending loads; a result for a character or segmentation replaced meanwhile is dropped. A
- * failure says why on the side and leaves the rest of the page as it was.
+ * failure says why on the side and leaves the rest of the page as it was. `onProgress` also
+ * hears the progress (Align shows it while it makes the spheres it needs).
  */
-function parameterize(side) {
+function parameterize(side, onProgress = () => {}) {
   const s = sides[side];
   if (s.seg.state !== 'ready' || s.sphere.state === 'running') return Promise.resolve();
   const { view } = s;
@@ -475,7 +493,8 @@ function parameterize(side) {
   const run = async () => {
     if (stale()) return; // a new segmentation has no spheres yet (segment() cleared them)
     try {
-      const { param, mesh, spheres } = await client.param(side, (stage, f) => stale() || panel.showProgress(stage, f));
+      const progress = (stage, f) => stale() || (panel.showProgress(stage, f), onProgress(stage, f));
+      const { param, mesh, spheres } = await client.param(side, progress);
       if (stale()) return;
       if (param.spheres.length !== info.segments.length || spheres.length !== info.segments.length) {
         throw new Error(`${NAME}: ${param.spheres.length} spheres for ${info.segments.length} segments`);
@@ -483,6 +502,7 @@ function parameterize(side) {
       const triangleRgb = distortionColours(mesh.areaDistortion);
       view.setDistortion(new SegmentOverlay(mesh, info.segments.length, view.skinBinding(), { name: 'distortion', triangleRgb }));
       s.sphere = { state: 'ready', param, reason: '' };
+      clearAlignment(); // the core dropped it with the spheres it aligned
       showSphereStrip(); // the view's canvas gets its size before its first frame
       sphereViewOf(side)?.setSpheres(spheres);
       panel.done(param);
@@ -502,6 +522,105 @@ function parameterize(side) {
   const result = s.queue.then(run);
   s.queue = result;
   return result;
+}
+
+// ---- alignment ---------------------------------------------------------------------------
+
+const alignFigure = $('#align-figure');
+let alignView; // made when a result is first shown (null: WebGL would not give it a canvas)
+
+function alignViewOf() {
+  if (alignView === undefined) {
+    try {
+      alignView = new AlignView(alignFigure.querySelector('canvas'));
+    } catch (err) {
+      report(err);
+      alignView = null;
+    }
+  }
+  return alignView;
+}
+
+/** Forgets the alignment (a side's spheres changed); a running one is checked when it answers. */
+function clearAlignment() {
+  if (alignment.state === 'running') return;
+  alignment = noAlignment();
+  alignPanel.clear();
+  alignFigure.hidden = true;
+  alignView?.setPairs([]);
+}
+
+/** The reason of a failed request, without the worker's prefix. */
+const reasonOf = (err) => (err instanceof Error ? err.message : String(err)).replace(/^worker: /, '');
+
+/** Makes a side's spheres if it has none (Align needs both); throws why when they fail. */
+async function ensureSpheres(side) {
+  const s = sides[side];
+  if (s.sphere.state === 'ready') return;
+  alignPanel.showProgress(`spheres of ${side} first`, 0);
+  parameterize(side, (stage, f) => alignPanel.showProgress(`spheres of ${side} first (${stage})`, f));
+  await s.queue; // also when they were already being made
+  if (s.sphere.state !== 'ready') throw new Error(`the spheres of ${side} are not available${s.sphere.reason ? `: ${s.sphere.reason}` : ''}`);
+}
+
+/**
+ * Stages 3–4 with `options` {alpha, beta, piecewise}: makes the spheres a side lacks, then asks the
+ * core to merge and align them by the current pairs, with progress. The result replaces the last
+ * one; a refusal of the pairs is shown next to the pair list as the pairs check shows it, and any
+ * failure (a fold the exact alignment cannot avoid, say) in the Align panel. Nothing the person
+ * made changes.
+ */
+async function align(options) {
+  if (alignment.state === 'running' || !bothSegmented()) return;
+  const pairs = pairing.toJSON();
+  alignment = { ...noAlignment(), state: 'running' };
+  alignPanel.running();
+  alignFigure.hidden = true;
+  updateButtons();
+  let next;
+  try {
+    for (const side of SIDES) await ensureSpheres(side);
+    const params = { A: sides.A.sphere.param, B: sides.B.sphere.param };
+    const answer = await client.align(pairs, options, (stage, f) => alignPanel.showProgress(stage, f));
+    if (SIDES.some((side) => sides[side].sphere.param !== params[side])) {
+      next = { ...noAlignment(), state: 'failed', reason: 'a character or its spheres changed meanwhile: align again' };
+    } else if (!answer.ok) {
+      pairsList.showCheck({ state: 'refused', message: answer.error, pair: answer.pair ?? -1 });
+      next = { ...noAlignment(), state: 'failed', reason: answer.error };
+    } else {
+      next = { ...noAlignment(), state: 'ready', result: answer, params };
+    }
+  } catch (err) {
+    next = { ...noAlignment(), state: 'failed', reason: reasonOf(err) };
+  }
+  alignment = next;
+  if (next.state === 'ready') {
+    alignPanel.done(next.result.align);
+    showSphereStrip();
+    alignFigure.hidden = false; // the view's canvas gets its size before its first frame
+    alignViewOf()?.setPairs(next.result.spheres);
+    // The first pair below the root shows a boundary between two spheres on both sides.
+    const child = next.result.align.spheres.findIndex((x) => x.parent_a !== null);
+    showAlignedPair(child >= 0 ? child : 0);
+  } else {
+    alignPanel.failed(next.reason);
+  }
+  updateButtons();
+}
+
+/** Shows aligned pair i in the view, in the phase chosen (before or after the exact alignment). */
+function showAlignedPair(i) {
+  if (alignment.state !== 'ready') return;
+  const { align: figures } = alignment.result;
+  const pair = i >= 0 && i < figures.spheres.length ? i : -1;
+  const phase = alignPanel.phase();
+  alignment.shown = pair;
+  try {
+    alignViewOf()?.show(pair, phase);
+    alignPanel.pick(pair, figures.spheres[pair], phase);
+  } catch (err) {
+    report(err);
+  }
 }
 
 /** The segment under the pointer in the view (or null): a label names its joint. */
@@ -663,6 +782,13 @@ window.__spheremorph = {
     return {
       coreReady,
       idle: pendingLoads === 0 && !restoring,
+      align: {
+        state: alignment.state,
+        reason: alignment.reason,
+        result: alignment.result?.align ?? null,
+        shown: alignment.shown,
+        phase: alignPanel.phase(),
+      },
       notice: notice.textContent,
       A: side(sides.A, 'A'),
       B: side(sides.B, 'B'),
