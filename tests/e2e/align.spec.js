@@ -3,7 +3,15 @@
 // of spheres with both characters' meshes and their boundaries, before and after the exact
 // alignment. A pairing the core refuses is shown refused, in the page. Nothing here is timed: the
 // waits only bound how long the core may take.
+import { fileURLToPath } from 'node:url';
+import config from './playwright.config.js';
 import { expect, openApp, pause, screenshotPixels, segmented, state, test } from './fixtures.js';
+
+// The alignment keeps a core busy for a minute or more; at normal priority it starves the spec
+// running beside it on a two-core machine past the 45 s timeout. This browser yields instead.
+test.use({
+  launchOptions: { ...config.use.launchOptions, executablePath: fileURLToPath(new URL('./chromium-nice.sh', import.meta.url)) },
+});
 
 // Stage 2 on both built-ins and the alignment itself take about a minute in WASM under software
 // rendering (the alignment alone some 30 s natively); the global 45 s would cut the run short.
