@@ -176,7 +176,12 @@ Alignment alignCharacters(const SphereParameterization& pa, const SphereParamete
       isMajor[s] = 1;
     }
     report(progress, "merge " + sideName(side), 0);
-    std::vector<MergedSphere> merged = mergeSpheres(p, isMajor, options.merge);
+    std::vector<MergedSphere> merged;
+    try {
+      merged = mergeSpheres(p, isMajor, options.merge);
+    } catch (const InvariantError& e) {
+      throw InvariantError("merging " + sideName(side) + "'s spheres: " + e.what());
+    }
     for (MergedSphere& m : merged) {
       out.invertedAfterMerge += m.inverted;
       AlignedSphere& s = sideOf(out.pairs[(*majorOf[side])[m.sphere.segment]], side);
