@@ -3,7 +3,7 @@
 // aligned pairs to pick one from, and the before/after choice of the pair's view. Text is set with
 // textContent only; options are validated here, once.
 import { ALIGN_COLOURS } from './align-view.js';
-import { ProgressLine } from './dom.js';
+import { TaskStatus } from './dom.js';
 
 const NAME = 'align-panel';
 const rad = (x) => `${x.toExponential(1)} rad`;
@@ -50,8 +50,7 @@ export class AlignPanel {
     this.alpha = $('.align-alpha');
     this.beta = $('.align-beta');
     this.piecewise = $('.align-piecewise');
-    this.progress = new ProgressLine($('.align-progress'));
-    this.status = $('.align-status');
+    this.task = new TaskStatus($('.align-status'), $('.align-progress'));
     this.list = $('.align-pairs');
     this.caption = figure.querySelector('figcaption .align-caption');
     this.phases = [...figure.querySelectorAll('input[name="align-phase"]')];
@@ -91,38 +90,30 @@ export class AlignPanel {
 
   /** No alignment (yet, or no longer: a side changed). */
   clear() {
-    this.status.dataset.state = 'none';
-    this.status.textContent = '';
-    this.progress.hide();
+    this.task.set('none');
     this.showPairs([]);
   }
 
   /** The request is on its way (the sides' spheres may be made first). */
   running() {
-    this.status.dataset.state = 'running';
-    this.status.textContent = '';
+    this.task.set('running');
     this.showPairs([]);
-    this.showProgress('waiting for the core', 0);
   }
 
   /** stage: the core's ("merge A", "merge B", "align") or the spheres being made first. */
   showProgress(stage, fraction) {
-    this.progress.show(stage, fraction);
+    this.task.show(stage, fraction);
   }
 
   /** The result: its totals, and its pairs to pick from. */
   done(align) {
-    this.progress.hide();
-    this.status.dataset.state = 'ready';
-    this.status.textContent = describeAlignment(align);
+    this.task.set('ready', describeAlignment(align));
     this.showPairs(align.spheres);
   }
 
   /** Alignment refused or failed: the reason, in the page. */
   failed(reason) {
-    this.progress.hide();
-    this.status.dataset.state = 'failed';
-    this.status.textContent = `alignment failed: ${reason}`;
+    this.task.set('failed', `alignment failed: ${reason}`);
     this.showPairs([]);
   }
 

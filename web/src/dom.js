@@ -13,6 +13,31 @@ export function element(tag, className = '', text) {
  * A progress line: an element holding a text span and a <progress>, hidden when idle. With
  * `percent`, the text is "<stage>: N%"; otherwise the stage alone.
  */
+/**
+ * The status line and progress line of one piece of long work: none yet, running (with progress),
+ * ready or failed, each with its text (set with textContent only).
+ */
+export class TaskStatus {
+  /** status: the element whose data-state and text say it; progress: its ProgressLine's root. */
+  constructor(status, progress) {
+    this.status = status;
+    this.progress = new ProgressLine(progress);
+  }
+
+  /** state: 'none' | 'running' | 'ready' | 'failed'. Running shows the progress line. */
+  set(state, text = '') {
+    this.status.dataset.state = state;
+    this.status.textContent = text;
+    if (state === 'running') this.progress.show('waiting for the core', 0);
+    else this.progress.hide();
+  }
+
+  /** stage: what runs; fraction done, in [0, 1]. */
+  show(stage, fraction) {
+    this.progress.show(stage, fraction);
+  }
+}
+
 export class ProgressLine {
   constructor(root, { percent = true } = {}) {
     this.root = root;

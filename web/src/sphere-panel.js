@@ -1,7 +1,7 @@
 // The stage-2 controls of one side: the Parameterize button, the progress line naming the segment
 // whose sphere is being made (the core works leaf to root, one segment at a time), and the totals
 // of the result (Eq. 7.2 figures, inverted triangles, time). Text is set with textContent only.
-import { ProgressLine } from './dom.js';
+import { TaskStatus } from './dom.js';
 
 const percent = (fraction) => `${(100 * fraction).toFixed(1)}%`;
 
@@ -26,8 +26,7 @@ export class SpherePanel {
   constructor(root, onRun) {
     const $ = (selector) => root.querySelector(selector);
     this.button = $('.param-button');
-    this.progress = new ProgressLine($('.param-progress'));
-    this.status = $('.param-status');
+    this.task = new TaskStatus($('.param-status'), $('.param-progress'));
     this.button.addEventListener('click', () => onRun());
     this.clear();
   }
@@ -39,32 +38,24 @@ export class SpherePanel {
 
   /** No parameterization (yet): `text` says why, if there is a reason. */
   clear(text = '') {
-    this.status.dataset.state = 'none';
-    this.status.textContent = text;
-    this.progress.hide();
+    this.task.set('none', text);
   }
 
   /** The request is on its way; the core may still be busy with an earlier one. */
   running() {
-    this.status.dataset.state = 'running';
-    this.status.textContent = '';
-    this.showProgress('waiting for the core', 0);
+    this.task.set('running');
   }
 
   /** stage: the core's ("sphere <joint>"); fraction of all triangles done, in [0, 1]. */
   showProgress(stage, fraction) {
-    this.progress.show(stage, fraction);
+    this.task.show(stage, fraction);
   }
 
   done(param) {
-    this.progress.hide();
-    this.status.dataset.state = 'ready';
-    this.status.textContent = describeTotals(param);
+    this.task.set('ready', describeTotals(param));
   }
 
   failed(reason) {
-    this.progress.hide();
-    this.status.dataset.state = 'failed';
-    this.status.textContent = `spheres unavailable: ${reason}`;
+    this.task.set('failed', `spheres unavailable: ${reason}`);
   }
 }
