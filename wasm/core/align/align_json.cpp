@@ -7,6 +7,9 @@
 namespace sm {
 namespace {
 
+// Steps the fold prevention took (0 when the field alone kept the sphere bijective).
+int foldSteps(const ExactAlignmentStats& e) { return e.steps > 1 ? e.steps : 0; }
+
 nlohmann::json sideJson(const AlignedSphere& s) {
   return {{"vertices", s.aligned.sphere.size()},
           {"inserted", s.inserted.size()},
@@ -14,7 +17,7 @@ nlohmann::json sideJson(const AlignedSphere& s) {
           {"inverted", s.exact.inverted},
           {"area_within_2", s.aligned.figures.areaWithin2},
           {"rbf_max_displacement", s.exact.rbfMaxDisplacement},
-          {"fold_prevention_steps", s.exact.steps > 1 ? s.exact.steps : 0},
+          {"fold_prevention_steps", foldSteps(s.exact)},
           {"refined_edges", s.refined}};
 }
 
@@ -48,8 +51,7 @@ nlohmann::json alignmentToJson(const Alignment& alignment, const AlignOptions& o
                        {"boundary_gap", ap.boundaryGap},
                        {"children_weight", ap.parentWeight},
                        {"boundary_order_kept", ap.boundaryOrderKept},
-                       {"fold_prevention_steps", (ap.a.exact.steps > 1 ? ap.a.exact.steps : 0) +
-                                                     (ap.b.exact.steps > 1 ? ap.b.exact.steps : 0)},
+                       {"fold_prevention_steps", foldSteps(ap.a.exact) + foldSteps(ap.b.exact)},
                        {"merged_a", jointNames(ap.a.mergedJoints, a)},
                        {"merged_b", jointNames(ap.b.mergedJoints, b)},
                        {"a", sideJson(ap.a)},
