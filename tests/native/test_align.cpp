@@ -350,6 +350,7 @@ TEST(AlignBoneAxis, Eq65ByHand) {
   in.loopA = loop, in.partnerA = loop, in.loopB = loop, in.partnerB = loop;
   in.childA = child, in.childB = child;
   sm::BoneAxisOptions product, onePlus;
+  product.form = sm::Eq65Form::Product;
   onePlus.form = sm::Eq65Form::OnePlus;
   const sm::BoneAxisCost cp(in, product), c1(in, onePlus);
   const double p = kPi * kPi / 32, c = (kPi / 4) * (kPi / 4);
@@ -363,8 +364,9 @@ TEST(AlignBoneAxis, Eq65ByHand) {
   sm::BoneAxisInput noChildren = in, noLoops = in;
   noChildren.childA = noChildren.childB = {};
   noLoops.loopA = noLoops.partnerA = noLoops.loopB = noLoops.partnerB = {};
-  EXPECT_NEAR(sm::BoneAxisCost(noChildren)(kPi / 4), std::pow(p, 0.8), 1e-15);
-  EXPECT_NEAR(sm::BoneAxisCost(noLoops)(0.3), std::pow(0.09, 0.2), 1e-15);
+  EXPECT_NEAR(sm::BoneAxisCost(noChildren, product)(kPi / 4), std::pow(p, 0.8), 1e-15);
+  EXPECT_NEAR(sm::BoneAxisCost(noLoops, product)(0.3), std::pow(0.09, 0.2), 1e-15);
+  EXPECT_NEAR(sm::BoneAxisCost(noChildren)(kPi / 4), std::pow(1 + p, 0.8), 1e-15);  // the default: OnePlus
 }
 
 TEST(AlignBoneAxis, FindsTheGlobalMinimumOnMessyLoops) {

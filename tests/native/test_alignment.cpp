@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <numbers>
 
 #include "align/align_json.h"
@@ -11,6 +12,7 @@
 #include "align/edge_refinement.h"
 #include "align/exact_alignment.h"
 #include "align/hierarchical_alignment.h"
+#include "align/shield_layout.h"
 #include "builtin/builtin.h"
 #include "common/error.h"
 #include "pairing/major_pairs.h"
@@ -58,6 +60,17 @@ void expectClosedAndBijective(const sm::SegmentSphere& s) {
   EXPECT_EQ(sm::countInverted(s), 0);
   EXPECT_NEAR(sm::coverage(s), 1.0, 1e-9);
   for (const sm::Vec3& v : s.sphere) EXPECT_NEAR(v.norm(), 1.0, 1e-12);
+}
+
+// Issue 5, item 4: no inverted triangle after merging and after alignment; corresponding
+// boundaries coincide within 1e-9 rad in the same cyclic order; every sphere closed and bijective.
+void expectAlignmentInvariants(const sm::Alignment& al) {
+  EXPECT_EQ(al.invertedAfterMerge, 0);
+  EXPECT_EQ(al.invertedAfterAlignment, 0);
+  EXPECT_LT(al.boundaryGapMax, 1e-9);
+  EXPECT_TRUE(al.boundaryOrderKept);
+  for (const sm::AlignedPair& p : al.pairs)
+    for (const sm::AlignedSphere* s : {&p.a, &p.b}) expectClosedAndBijective(s->aligned);
 }
 
 // An octahedron whose equator carries `perEdge` extra vertices per edge and whose other edges are
@@ -250,8 +263,8 @@ TEST(ExactAlignment, RefusesTargetsNoEmbeddingCanReach) {
 
 // The whole of stages 3–4 on the built-in biped and quadruped, with the root segments and the
 // heads as the major pairs (every other segment merged into the root's sphere), by Alg. 6.
-// (The full pairings of tests/pairs, and the piece-wise baseline even on this one, stop on the
-// root spheres: the two embeddings place the shields too differently there; see the issue notes.)
+// (Of the full pairings of tests/pairs only quadruped↔hexapod aligns so far, below; see the issue
+// notes for the others.)
 TEST(AlignCharacters, BuiltinBipedAndQuadrupedMergeAndAlignWithCoincidentBoundaries) {
   const sm::Character a = sm::builtinCharacter("biped").make();
   const sm::Character b = sm::builtinCharacter("quadruped").make();
@@ -268,13 +281,9 @@ TEST(AlignCharacters, BuiltinBipedAndQuadrupedMergeAndAlignWithCoincidentBoundar
   });
   EXPECT_EQ(stages, (std::vector<std::string>{"merge A", "merge B", "align"}));
   ASSERT_EQ(al.pairs.size(), 2u);
-  EXPECT_EQ(al.invertedAfterMerge, 0);
-  EXPECT_EQ(al.invertedAfterAlignment, 0);
-  EXPECT_LT(al.boundaryGapMax, 1e-9);
-  EXPECT_TRUE(al.boundaryOrderKept);
+  expectAlignmentInvariants(al);
   for (const sm::AlignedPair& p : al.pairs)
     for (const sm::AlignedSphere* s : {&p.a, &p.b}) {
-      expectClosedAndBijective(s->aligned);
       EXPECT_EQ(s->vertexSegment.size(), s->aligned.sphere.size());
       EXPECT_NEAR((s->rotation * s->rotation.transpose() - sm::Mat3::Identity()).norm(), 0.0, 1e-12);
       EXPECT_NEAR(s->rotation.determinant(), 1.0, 1e-12);
@@ -311,3 +320,79 @@ TEST(AlignCharacters, BuiltinBipedAndQuadrupedMergeAndAlignWithCoincidentBoundar
 }
 
 }  // namespace
+
+// The boundary can follow a given family of loops: a half turn of the loop about its axis (beyond
+// the field's one step) through the rotations in between, ending exactly at the targets.
+TEST(ExactAlignment, FollowsTheCallersPathsOfTheBoundary) {
+  sm::SegmentSphere s = fineSphere(7, 0.3);
+  const double turn = 2.0;
+  std::vector<sm::Vec3> start, targets;
+  for (int v : s.parentLoop) start.push_back(s.sphere[v]), targets.push_back(Eigen::AngleAxisd(turn, Z) * s.sphere[v]);
+  int calls = 0;
+  const sm::BoundaryPath path = [&](std::size_t k, double t) {
+    ++calls;
+    EXPECT_GE(t, 0.0);
+    EXPECT_LE(t, 1.0);
+    return sm::Vec3(Eigen::AngleAxisd(t * turn, Z) * start[k]);
+  };
+  const sm::ExactAlignmentStats st = sm::alignExactly(s, s.parentLoop, targets, "half-turned loop", {}, path);
+  expectClosedAndBijective(s);
+  for (std::size_t k = 0; k < targets.size(); ++k) EXPECT_LT((s.sphere[s.parentLoop[k]] - targets[k]).norm(), 1e-15);
+  EXPECT_GT(st.steps, 1);
+  EXPECT_GT(calls, 0);
+}
+
+// Shield layout on a real sphere (the built-in quadruped's root, straight from stage 2): every
+// shield is pulled in about its representative copy and dragged to its geometric direction, and
+// the sphere stays bijective.
+TEST(ShieldLayout, ShrinksAndDragsTheShieldsOfARootSphereBijectively) {
+  const sm::Character c = sm::builtinCharacter("quadruped").make();
+  const sm::SphereParameterization p = sm::parameterizeHierarchical(c, sm::segmentCharacter(c));
+  sm::SegmentSphere root = p.spheres[0];
+  ASSERT_GE(root.shields.size(), 3u);
+  const std::vector<sm::Vec3> directions = sm::shieldDirections(root);
+  ASSERT_EQ(directions.size(), root.shields.size());
+  for (const sm::Vec3& d : directions) EXPECT_NEAR(d.norm(), 1.0, 1e-12);
+  const sm::ShieldLayoutOptions options;
+  auto radii = [&] {
+    std::vector<double> r;
+    for (const auto& shield : root.shields) {
+      double m = 0;
+      for (int v : shield.loop) m = std::max(m, sm::arcLength(root.sphere[shield.representative], root.sphere[v]));
+      r.push_back(m);
+    }
+    return r;
+  };
+  const std::vector<double> before = radii();
+  const sm::ShieldLayoutStats st = sm::layOutShields(root, directions, options);
+  const std::vector<double> after = radii();
+  // The shrink is best effort (a step that would fold is not taken); on this sphere it pulls the
+  // biggest shield in (measured 1.67 → 1.56 rad).
+  EXPECT_LT(after[0], before[0]);
+  expectClosedAndBijective(root);
+  EXPECT_GT(st.before, 0.1);
+  EXPECT_LT(st.after, options.tolerance);
+  EXPECT_GT(st.rounds, 0);
+  for (std::size_t k = 0; k < root.shields.size(); ++k) {
+    const auto& shield = root.shields[k];
+    EXPECT_LT(sm::arcLength(root.sphere[shield.representative], directions[k]), options.tolerance);
+  }
+  EXPECT_THROW(sm::layOutShields(root, std::vector<sm::Vec3>(1, X)), sm::InputError);
+}
+
+// A full hand-made pairing of tests/pairs (issue 5, item 7): the built-in quadruped and the
+// many-legged creature, eleven pairs (the extra legs merged into their parent). Item 4's
+// invariants after merging and after alignment.
+TEST(AlignCharacters, BuiltinQuadrupedAndHexapodByTheirFullPairingFile) {
+  const sm::Character a = sm::builtinCharacter("quadruped").make();
+  const sm::Character b = sm::builtinCharacter("hexapod").make();
+  const sm::Segmentation segA = sm::segmentCharacter(a), segB = sm::segmentCharacter(b);
+  std::ifstream in(std::string(SM_PAIRS_DIR) + "/quadruped-hexapod.json");
+  ASSERT_TRUE(in);
+  const sm::Pairing pairing = sm::pairingFromJson(nlohmann::json::parse(in), a.skeleton, b.skeleton);
+  const sm::MajorPairs major = sm::validateMajorPairs(pairing, a, segA, b, segB);
+  const sm::Alignment al =
+      sm::alignCharacters(sm::parameterizeHierarchical(a, segA), sm::parameterizeHierarchical(b, segB), major);
+  ASSERT_EQ(al.pairs.size(), 11u);
+  expectAlignmentInvariants(al);
+}

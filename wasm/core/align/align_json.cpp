@@ -18,7 +18,11 @@ nlohmann::json sideJson(const AlignedSphere& s) {
           {"area_within_2", s.aligned.figures.areaWithin2},
           {"rbf_max_displacement", s.exact.rbfMaxDisplacement},
           {"fold_prevention_steps", foldSteps(s.exact)},
-          {"refined_edges", s.refined}};
+          {"refined_edges", s.refined},
+          {"layout_shift_before", s.layoutOwn.before},
+          {"layout_rounds", s.layoutOwn.rounds + s.layoutHalfway.rounds},
+          {"layout_halfway_before", s.layoutHalfway.before},
+          {"layout_halfway_after", s.layoutHalfway.after}};
 }
 
 nlohmann::json jointNames(const std::vector<int>& joints, const Skeleton& skeleton) {
@@ -60,6 +64,8 @@ nlohmann::json alignmentToJson(const Alignment& alignment, const AlignOptions& o
   return {{"mode", alignment.piecewise ? "piecewise" : "hierarchical"},
           {"alpha", options.boneAxis.alpha},
           {"beta", options.boneAxis.beta},
+          {"eq65_form", options.boneAxis.form == Eq65Form::Product ? "product" : "one_plus"},
+          {"shield_layout", alignment.layout},
           {"major_spheres", alignment.pairs.size()},
           {"inverted_after_merge", alignment.invertedAfterMerge},
           {"inverted_after_alignment", alignment.invertedAfterAlignment},

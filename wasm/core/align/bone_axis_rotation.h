@@ -46,7 +46,10 @@ enum class Eq65Form : uint8_t { Product, OnePlus };
 struct BoneAxisOptions {
   double alpha = 0.8;        // Eq. 6.5 exponent of the parent-space term P, >= 0
   double beta = 0.2;         // Eq. 6.5 exponent of the child term C, >= 0
-  Eq65Form form = Eq65Form::Product;
+  /// OnePlus by default: with Product, a child term near zero hides the parent term, and R⊥ then
+  /// left horse↔deer's loops turned by up to π against each other on their parent spheres, which
+  /// no fold-free exact alignment could undo; OnePlus (the reference's own code) keeps both terms.
+  Eq65Form form = Eq65Form::OnePlus;
   int scanSteps = 720;       // angles scanned over [0, 2π), >= 8
   double tolerance = 1e-10;  // rad, > 0: width of the golden-section bracket at which it stops
   /// Throws InputError naming the first option out of range.

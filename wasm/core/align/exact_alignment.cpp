@@ -4,8 +4,11 @@
 #include <cmath>
 #include <vector>
 
+#include "align/edge_refinement.h"
 #include "align/loop_correspondence.h"
 #include "common/error.h"
+#include "mesh/predicates.h"
+#include "sphere/untangle.h"
 #include "sphere/progressive_mesh.h"
 #include "sphere/sphere_check.h"
 #include "sphere/spherical_geometry.h"
@@ -15,19 +18,27 @@ namespace {
 
 bool bijective(const SegmentSphere& s) { return countInverted(s) == 0 && std::abs(coverage(s) - 1) <= 1e-6; }
 
+bool counterClockwise(const SegmentSphere& s, const std::array<int, 3>& t) {
+  return orientSphere(s.sphere[t[0]], s.sphere[t[1]], s.sphere[t[2]]) > 0;
+}
+
 }  // namespace
 
 void ExactAlignmentOptions::validate() const {
   rbf.validate();
-  if (!(minStep > 0 && minStep < 1)) throw InputError("exact alignment option out of range: minStep must be in (0, 1)");
+  if (!(localStep > 0 && localStep < 1)) throw InputError("exact alignment option out of range: localStep must be in (0, 1)");
+  if (!(localReach > 0 && localReach <= 1)) throw InputError("exact alignment option out of range: localReach must be in (0, 1]");
   if (maxSteps < 1) throw InputError("exact alignment option out of range: maxSteps must be >= 1");
+  if (!(refineArc >= 0)) throw InputError("exact alignment option out of range: refineArc must be >= 0");
+  if (maxRefinements < 0) throw InputError("exact alignment option out of range: maxRefinements must be >= 0");
   if (relax.maxSweeps < 0) throw InputError("exact alignment option out of range: relaxation sweeps must be >= 0");
 }
 
 ExactAlignmentStats alignExactly(SegmentSphere& sphere, std::span<const int> boundary, std::span<const Vec3> targets,
-                                 const std::string& what, const ExactAlignmentOptions& options) {
+                                 const std::string& what, const ExactAlignmentOptions& options,
+                                 const BoundaryPath& boundaryPath, std::vector<int>* vertexSegment) {
   options.validate();
-  const int V = static_cast<int>(sphere.sphere.size());
+  int V = static_cast<int>(sphere.sphere.size());
   if (boundary.size() != targets.size() || boundary.empty())
     throw InputError(what + ": exact alignment needs one target per boundary vertex");
   if (!bijective(sphere)) throw InvariantError(what + ": not bijective before the exact alignment");
@@ -46,7 +57,7 @@ ExactAlignmentStats alignExactly(SegmentSphere& sphere, std::span<const int> bou
     moves.push_back(near ? tangentStepTo(sphere.sphere[v], targets[k]) : Vec3::Zero());
   }
   ExactAlignmentStats stats;
-  const std::vector<Vec3> start = sphere.sphere;
+  std::vector<Vec3> start = sphere.sphere;
   std::vector<Vec3> end(V);
   auto spanOf = [&](const std::vector<Vec3>& to) {
     double m = 0;
@@ -71,7 +82,10 @@ ExactAlignmentStats alignExactly(SegmentSphere& sphere, std::span<const int> bou
   // Fold prevention: the boundary along the same paths in steps, the free vertices by the field of
   // each step, relaxed after it.
   ProgressiveMesh mesh(V, sphere.triangles);
-  const std::vector<SegmentSphere::VertexRole> roles = sphere.vertexRole;
+  std::vector<std::vector<int>> around(V);
+  for (std::size_t t = 0; t < sphere.triangles.size(); ++t)
+    for (int v : sphere.triangles[t]) around[v].push_back(static_cast<int>(t));
+  std::vector<SegmentSphere::VertexRole> roles = sphere.vertexRole;
   for (int v = 0; v < V; ++v)
     if (isBoundary[v]) sphere.vertexRole[v] = SegmentSphere::VertexRole::ParentBoundary;
   // Room first: the free vertices relaxed with the boundary where it is (a sliver left by the
@@ -81,41 +95,108 @@ ExactAlignmentStats alignExactly(SegmentSphere& sphere, std::span<const int> bou
   prepare.maxSweeps = std::max(prepare.maxSweeps, 50);
   relaxDistortion(sphere, mesh, prepare);
   const std::vector<Vec3> relaxed = sphere.sphere;
-  auto path = [&](int v, double s) { return slerp(start[v], end[v], s); };  // boundary vertices only
+  std::vector<int> indexOf(V, -1);
+  for (std::size_t k = 0; k < boundary.size(); ++k) indexOf[boundary[k]] = static_cast<int>(k);
+  auto path = [&](int v, double s) {  // boundary vertices only
+    if (s >= 1) return end[v];
+    return boundaryPath ? boundaryPath(static_cast<std::size_t>(indexOf[v]), s) : slerp(start[v], end[v], s);
+  };
+  // Each boundary vertex's share of its path so far: the field moves them together; where it
+  // cannot, they advance one by one, each as far as its own ring stays counter-clockwise (a move
+  // inside a vertex's kernel keeps a bijective embedding bijective), and the relaxation makes room.
+  const std::size_t B = boundary.size();
+  std::vector<double> at(B, 0.0);
+  auto least = [&] { return *std::min_element(at.begin(), at.end()); };
+  auto ringKept = [&](int v) {
+    for (int t : around[v])
+      if (!counterClockwise(sphere, sphere.triangles[t])) return false;
+    return true;
+  };
   std::vector<Vec3> current = relaxed, trial(V);
-  double done = 0, step = 0.5;
+  auto giveUp = [&](const std::string& why) {
+    sphere.sphere = current;
+    sphere.vertexRole = roles;
+    throw InvariantError(what + ": the exact alignment cannot move the boundary to its targets without folding " + why +
+                         " (stuck at " + std::to_string(least()) + " of the way)");
+  };
+  double step = 0.5;
+  int refinements = 0;
   stats.steps = 0;
-  for (int attempts = 0; done < 1; ++attempts) {
-    if (attempts == options.maxSteps) {
-      sphere.sphere = current;
-      sphere.vertexRole = roles;
-      throw InvariantError(what + ": the exact alignment cannot move the boundary to its targets without folding "
-                           "within " + std::to_string(options.maxSteps) + " steps (stuck at " + std::to_string(done) +
-                           " of the way)");
-    }
-    const double next = std::min(1.0, done + step);
-    // The field of this step's boundary moves, from where the boundary is now (a flow: each
-    // step's map is close to the identity, so the free vertices follow their boundary).
-    std::vector<Vec3> from, by;
-    for (int v : boundary) from.push_back(current[v]), by.push_back(tangentStepTo(current[v], path(v, next)));
-    const RbfDisplacement stepField(from, by, options.rbf);
-    for (int v = 0; v < V; ++v) trial[v] = isBoundary[v] ? path(v, next) : stepField.displace(current[v]);
-    sphere.sphere = trial;
-    if (!bijective(sphere)) {
-      step /= 2;
-      if (step < options.minStep) {
+  for (int attempts = 0; least() < 1; ++attempts) {
+    if (attempts == options.maxSteps) giveUp("within " + std::to_string(options.maxSteps) + " steps");
+    const double done = least();
+    if (step >= options.localStep) {
+      // The field of this step's boundary moves, from where the boundary is now (a flow: each
+      // step's map is close to the identity, so the free vertices follow their boundary).
+      const double next = std::min(1.0, done + step);
+      std::vector<Vec3> from, by;
+      for (std::size_t k = 0; k < B; ++k) {
+        const int v = boundary[k];
+        from.push_back(current[v]);
+        by.push_back(tangentStepTo(current[v], path(v, std::max(at[k], next))));
+      }
+      const RbfDisplacement stepField(from, by, options.rbf);
+      for (int v = 0; v < V; ++v) trial[v] = isBoundary[v] ? path(v, std::max(at[indexOf[v]], next)) : stepField.displace(current[v]);
+      sphere.sphere = trial;
+      if (bijective(sphere) || untangle(sphere, isBoundary)) {
+        for (double& s : at) s = std::max(s, next);
+        relaxDistortion(sphere, mesh, options.relax);
+        current = sphere.sphere;
+        step = std::min(1.0, 2 * step);
+        ++stats.steps;
+      } else {
         sphere.sphere = current;
-        sphere.vertexRole = roles;
-        throw InvariantError(what + ": the exact alignment cannot move the boundary to its targets without folding "
-                             "(stuck at " + std::to_string(done) + " of the way)");
+        step /= 2;
       }
       continue;
     }
+    // One by one, up to localReach further along.
+    const double next = std::min(1.0, done + options.localReach);
+    bool moved = false;
+    for (std::size_t k = 0; k < B; ++k) {
+      const int v = boundary[k];
+      if (at[k] >= next) continue;
+      double s = next;
+      for (int tries = 0; tries < 6; ++tries, s = 0.5 * (s + at[k])) {
+        sphere.sphere[v] = path(v, s);
+        if (ringKept(v)) {
+          at[k] = s;
+          moved = true;
+          break;
+        }
+        sphere.sphere[v] = current[v];
+      }
+    }
+    if (!moved) {
+      // Edges that the flow stretched (between two loops, or from a loop to a far vertex) do not
+      // bend: split them and go on (new vertices are free), as edge_refinement.h does before.
+      const int split = options.refineArc > 0 && refinements < options.maxRefinements
+                            ? refineLongEdges(sphere, options.refineArc, vertexSegment)
+                            : 0;
+      if (split > 0) {
+        ++refinements;
+        stats.refined += split;
+        const int grown = static_cast<int>(sphere.sphere.size());
+        isBoundary.resize(grown, 0);
+        indexOf.resize(grown, -1);
+        for (int v = V; v < grown; ++v) roles.push_back(sphere.vertexRole[v]), start.push_back(sphere.sphere[v]);
+        end.resize(grown);
+        V = grown;
+        mesh = ProgressiveMesh(V, sphere.triangles);
+        around.assign(V, {});
+        for (std::size_t t = 0; t < sphere.triangles.size(); ++t)
+          for (int v : sphere.triangles[t]) around[v].push_back(static_cast<int>(t));
+        relaxDistortion(sphere, mesh, options.relax);
+        current = sphere.sphere;
+        trial.resize(V);
+        continue;
+      }
+      giveUp("(no boundary vertex can move on its own)");
+    }
     relaxDistortion(sphere, mesh, options.relax);
     current = sphere.sphere;
-    done = next;
-    step = std::min(1.0, 2 * step);
     ++stats.steps;
+    step = 2 * options.localStep;  // the field again
   }
   for (std::size_t k = 0; k < boundary.size(); ++k) sphere.sphere[boundary[k]] = targets[k];
   sphere.vertexRole = roles;

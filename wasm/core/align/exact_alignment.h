@@ -7,18 +7,26 @@
 // far against its neighbours it overshoots, and a triangle can fold. The method says nothing
 // about that; we prevent it rather than report it. When the field's result is not bijective, the
 // free vertices are first relaxed (distortion_relax.h, which never leaves the kernel) with the
-// boundary held, and the boundary then moves along its great arcs in steps, as a flow: each step
-// fits the field anew to that step's boundary moves from where the boundary is, moves the free
-// vertices by it, is halved until every triangle stays strictly counter-clockwise, and is
-// followed by a few relaxation sweeps. The boundary ends exactly at its targets, or the function
-// throws InvariantError naming the sphere: that happens when the straight paths of the boundary
-// cannot be followed without a fold (target loops that cross one another, or a step below
-// minStep, or more than maxSteps tries).
+// boundary held, and the boundary then moves along its paths (great arcs, or the caller's family
+// of loops) as a flow:
+//  - a step fits the field anew to that step's boundary moves from where the boundary is and
+//    moves the free vertices by it; the free corners of any triangle that still folds go to the
+//    deepest point of their kernels (untangling a needle of the embedding that the smooth field
+//    cannot); the step is halved until every triangle is strictly counter-clockwise, and
+//    followed by a few relaxation sweeps;
+//  - below localStep, the boundary vertices advance one by one instead, each as far along its
+//    path as its own ring stays counter-clockwise (a move inside the kernel keeps the embedding
+//    bijective), the relaxation making room after each round; the field is then tried again;
+//  - when no boundary vertex can move, long edges that the flow stretched are split
+//    (edge_refinement.h; their new vertices are free) and the flow goes on.
+// The boundary ends exactly at its targets, or the function throws InvariantError naming the
+// sphere: when nothing can move (target loops that cross one another), or after maxSteps tries.
 //
 // Invariant (checked): every triangle strictly counter-clockwise by the exact predicate at the end
 // (and after every accepted step).
 #pragma once
 
+#include <functional>
 #include <span>
 #include <string>
 
@@ -30,8 +38,15 @@ namespace sm {
 
 struct ExactAlignmentOptions {
   RbfOptions rbf;
-  DistortionRelaxOptions relax{.maxSweeps = 8};  // after each accepted step of the fold prevention
-  double minStep = 1e-7;  // in (0, 1): smallest share of the path a step may take before giving up
+  DistortionRelaxOptions relax{.maxSweeps = 8, .tolerance = 0};  // after each accepted step of the fold prevention
+  /// In (0, 1): a field step below this share of the path gives way to a round of boundary
+  /// vertices advancing one by one, each by up to localReach (in (0, 1]).
+  double localStep = 1e-3;
+  double localReach = 0.02;
+  /// When even that is blocked, edges longer than this (rad; 0: never) are split
+  /// (edge_refinement.h), at most maxRefinements times.
+  double refineArc = 0.2;
+  int maxRefinements = 8;
   int maxSteps = 600;     // >= 1: tried steps (accepted or halved) before giving up
   /// Throws InputError naming the first option out of range.
   void validate() const;
@@ -43,14 +58,22 @@ struct ExactAlignmentStats {
   double rbfResidual = 0;         // max |f(c_k) − d_k| of the fit
   int steps = 1;                  // 1: the field alone kept the sphere bijective
   int inverted = 0;               // after (0 unless it threw)
+  int refined = 0;                // edges split during the flow (the sphere grew by as many vertices)
 };
 
 /// Moves boundary[k] of `sphere` to targets[k] (unit vectors, not antipodal to where they are)
-/// and every other vertex by the field — in one step when every target is within about 84° of
+/// and every other vertex by the field (`vertexSegment`, if not null, grows with the vertices the
+/// flow adds) — in one step when every target is within about 84° of
 /// its vertex (the field's moves are gnomonic), else by the flow at once. `what` names the sphere in errors. The sphere must be
 /// bijective on entry (InvariantError otherwise). Cost: O(B³) for B boundary vertices (the fit),
 /// O(V·B) for the field, and, when folds are prevented, a few relaxation sweeps per step.
+///
+/// `path` (may be empty: great arcs) is where boundary[k] is at share s ∈ [0, 1] of the way in the
+/// flow: path(k, 1) must be targets[k]. A family of simple loops keeps the flow's boundary free of
+/// self-crossings that straight paths between two turned loops would have.
+using BoundaryPath = std::function<Vec3(std::size_t k, double s)>;
 ExactAlignmentStats alignExactly(SegmentSphere& sphere, std::span<const int> boundary, std::span<const Vec3> targets,
-                                 const std::string& what, const ExactAlignmentOptions& options = {});
+                                 const std::string& what, const ExactAlignmentOptions& options = {},
+                                 const BoundaryPath& path = {}, std::vector<int>* vertexSegment = nullptr);
 
 }  // namespace sm

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <exception>
 #include <cmath>
 #include <string>
 #include <unordered_map>
@@ -40,14 +41,13 @@ Vec3 boneAxis(const SegmentSphere& s) {
   return n.dot(centroid) > 0 ? Vec3(-n) : n;
 }
 
-const Shield& shieldOf(const SegmentSphere& s, int childSegment) {
-  for (const Shield& sh : s.shields)
-    if (sh.child == childSegment) return sh;
+int shieldIndex(const SegmentSphere& s, int childSegment) {
+  for (std::size_t k = 0; k < s.shields.size(); ++k)
+    if (s.shields[k].child == childSegment) return static_cast<int>(k);
   throw InvariantError("alignment: a major child has no shield on its parent's merged sphere");
 }
-Shield& shieldOf(SegmentSphere& s, int childSegment) {
-  return const_cast<Shield&>(shieldOf(static_cast<const SegmentSphere&>(s), childSegment));
-}
+const Shield& shieldOf(const SegmentSphere& s, int childSegment) { return s.shields[shieldIndex(s, childSegment)]; }
+Shield& shieldOf(SegmentSphere& s, int childSegment) { return s.shields[shieldIndex(s, childSegment)]; }
 
 // Per vertex of child's parent loop (in order), the same vertex on the parent's shield loop.
 std::vector<int> loopOnParent(const SegmentSphere& child, const SegmentSphere& parent, const Shield& shield) {
@@ -83,53 +83,76 @@ std::vector<int> topDown(const MajorPairs& major, std::vector<std::vector<int>>&
 }
 
 // The targets of one boundary's common vertices on one sphere, between its two sides (Eq. 6.3's
-// targets, reached half way as §6.2.2 says: weight w = ½ of the way from A's side to B's).
-// Where the two loops nearly coincide (the child sphere, both on the bone axis's circle) a common
-// vertex goes to the point at w between its own two positions. Where they can be far apart (the
-// parent sphere, where the two embeddings placed the child's shield differently), per-vertex
-// points of two monotone sequences on two distant curves can zig-zag, and a loop that folds back
-// on itself has no fold-free embedding; there each common vertex goes to the curve
-// M(s) = the point at w between the two loops at the same share s of their lengths, at
-// s = its shares along A's loop and along B's mixed by w, so the targets run along M in loop
-// order (and w = 0 leaves A's loop where it is, w = 1 B's).
+// targets, reached half way as §6.2.2 says: weight w = ½ of the way from A's side to B's), as a
+// family in w: w = 0 is A's loop, w = 1 B's.
+//  - Child sphere: both loops lie on the bone axis's circle and nearly coincide, so a common
+//    vertex goes to the point at w between its own two positions.
+//  - Parent sphere: the two loops can be apart and turned against each other about their
+//    shields, and per-vertex points between them then cut across the loop, so that the target
+//    loop crosses itself (measured on horse↔deer's root). There the blend is polar about the
+//    shields' representative copies: each loop is star-shaped about its copy (the shield's fan is
+//    bijective), so in polar coordinates (arc r, angle θ) about it both loops have θ increasing.
+//    The target of a common vertex is at r and θ mixed by w (θ unwrapped along the loop, B's frame
+//    parallel transported from A's copy), about the copy's point at w: again star-shaped, θ
+//    increasing, so a simple loop for every w.
 class HalfwayLoop {
  public:
-  HalfwayLoop(std::vector<Vec3> a, std::vector<Vec3> b, bool byLength)
-      : a_(std::move(a)), b_(std::move(b)), byLength_(byLength), cumA_(shares(a_)), cumB_(shares(b_)) {}
-  /// The target of the point at fraction f ∈ [0, 1) from common vertex k towards k + 1.
-  Vec3 target(std::size_t k, double f, double w) const {
-    const std::size_t n = a_.size(), next = (k + 1) % n;
-    if (!byLength_) return slerp(slerp(a_[k], a_[next], f), slerp(b_[k], b_[next], f), w);
-    const double s0 = (1 - w) * cumA_[k] + w * cumB_[k], s1 = (1 - w) * cumA_[k + 1] + w * cumB_[k + 1];
-    const double s = s0 + f * (s1 - s0);
-    return slerp(at(a_, cumA_, s), at(b_, cumB_, s), w);
+  /// Per-vertex blend.
+  HalfwayLoop(std::vector<Vec3> a, std::vector<Vec3> b) : a_(std::move(a)), b_(std::move(b)) {}
+  /// Polar blend about centreA (inside loop a, which is star-shaped about it) and centreB.
+  HalfwayLoop(std::vector<Vec3> a, std::vector<Vec3> b, const Vec3& centreA, const Vec3& centreB)
+      : a_(std::move(a)), b_(std::move(b)), polar_(true), centreA_(centreA), centreB_(centreB) {
+    uA_ = centreA_.unitOrthogonal();
+    vA_ = centreA_.cross(uA_);
+    const Mat3 toB = Eigen::Quaterniond::FromTwoVectors(centreA_, centreB_).toRotationMatrix();
+    uB_ = toB * uA_;
+    vB_ = toB * vA_;
+    const std::size_t n = a_.size();
+    thetaA_.resize(n);
+    delta_.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const double ta = angle(a_[k], centreA_, uA_, vA_), tb = angle(b_[k], centreB_, uB_, vB_);
+      thetaA_[k] = k == 0 ? ta : thetaA_[k - 1] + wrap(ta - thetaA_[k - 1]);
+      delta_[k] = k == 0 ? wrap(tb - ta) : delta_[k - 1] + wrap(tb - ta - delta_[k - 1]);
+    }
+  }
+  /// The target at weight w of the point at fraction f ∈ [0, 1) from common vertex k towards k + 1;
+  /// k = −1: the centre of the polar blend (the shield's representative copy goes there, so that
+  /// the shield's fan stays counter-clockwise for every w).
+  Vec3 target(int k, double f, double w) const {
+    if (k < 0) return slerp(centreA_, centreB_, w);
+    const std::size_t next = (k + 1) % a_.size();
+    const Vec3 pa = slerp(a_[k], a_[next], f), pb = slerp(b_[k], b_[next], f);  // (k >= 0 here)
+    if (!polar_) return slerp(pa, pb, w);
+    if (w == 0) return pa;
+    if (w == 1) return pb;
+    const double ta = thetaA_[k] + wrap(angle(pa, centreA_, uA_, vA_) - thetaA_[k]);
+    const double d = delta_[k] + wrap(angle(pb, centreB_, uB_, vB_) - ta - delta_[k]);
+    const double phi = ta + w * d;
+    const double r = (1 - w) * arcLength(centreA_, pa) + w * arcLength(centreB_, pb);
+    const Vec3 c = slerp(centreA_, centreB_, w);
+    const Mat3 toC = Eigen::Quaterniond::FromTwoVectors(centreA_, c).toRotationMatrix();
+    return (std::cos(r) * c + std::sin(r) * (std::cos(phi) * (toC * uA_) + std::sin(phi) * (toC * vA_))).normalized();
   }
 
  private:
-  // Cumulative arc-length shares of the loop's vertices (0 for the first), and 1 at the end.
-  static std::vector<double> shares(const std::vector<Vec3>& l) {
-    std::vector<double> cum{0};
-    for (std::size_t k = 0; k < l.size(); ++k) cum.push_back(cum.back() + arcLength(l[k], l[(k + 1) % l.size()]));
-    for (double& c : cum) c /= cum.back() > 0 ? cum.back() : 1;
-    return cum;
-  }
-  static Vec3 at(const std::vector<Vec3>& l, const std::vector<double>& cum, double s) {
-    const std::size_t k = std::min<std::size_t>(
-        std::upper_bound(cum.begin(), cum.end(), s) - cum.begin() - 1, l.size() - 1);
-    const double span = cum[k + 1] - cum[k];
-    return slerp(l[k], l[(k + 1) % l.size()], span > 0 ? std::clamp((s - cum[k]) / span, 0.0, 1.0) : 0.0);
+  static double wrap(double x) { return std::remainder(x, 2 * M_PI); }
+  static double angle(const Vec3& p, const Vec3& c, const Vec3& u, const Vec3& v) {
+    const Vec3 t = p - p.dot(c) * c;
+    return std::atan2(t.dot(v), t.dot(u));
   }
 
   std::vector<Vec3> a_, b_;
-  bool byLength_;
-  std::vector<double> cumA_, cumB_;
+  bool polar_ = false;
+  Vec3 centreA_, centreB_, uA_, vA_, uB_, vB_;
+  std::vector<double> thetaA_, delta_;  // per common vertex: A's angle (unwrapped), B's − A's (unwrapped)
 };
 
 // Where a sphere's boundary vertices go: each at point (k, f) of one boundary's HalfwayLoop.
 struct TargetRef {
   int vertex = -1;
   int loop = -1;  // index into the HalfwayLoops
-  int k = 0;
+  int k = 0;      // common vertex; −1: the shield's centre (HalfwayLoop::target)
   double f = 0;
   bool parentLevel = false;  // a child's loop on this sphere: its weight is the sphere's choice
 };
@@ -142,13 +165,15 @@ void AlignOptions::validate() const {
   rootRotation.validate();
   boundary.validate();
   exact.validate();
+  shieldLayout.validate();
   if (!(maxEdgeArc >= 0)) throw InputError("alignment option out of range: maxEdgeArc must be >= 0");
   if (weightTries < 1) throw InputError("alignment option out of range: weightTries must be >= 1");
 }
 
-Alignment alignCharacters(const SphereParameterization& pa, const SphereParameterization& pb, const MajorPairs& major,
-                          const AlignOptions& options, const ProgressFn& progress) {
-  options.validate();
+namespace {
+
+Alignment alignOnce(const SphereParameterization& pa, const SphereParameterization& pb, const MajorPairs& major,
+                    const AlignOptions& options, const ProgressFn& progress) {
   const auto started = std::chrono::steady_clock::now();
   if (pa.mode != SphereParameterization::Mode::Hierarchical || pb.mode != SphereParameterization::Mode::Hierarchical)
     throw InputError("alignment needs hierarchical parameterizations (one sphere per segment), not single spheres");
@@ -162,6 +187,7 @@ Alignment alignCharacters(const SphereParameterization& pa, const SphereParamete
 
   Alignment out;
   out.piecewise = options.piecewise;
+  out.layout = options.layout;
   out.major = major;
   out.pairs.resize(P);
 
@@ -195,12 +221,41 @@ Alignment alignCharacters(const SphereParameterization& pa, const SphereParamete
   const std::vector<int> order = topDown(major, children);
   auto segmentOf = [&](int pair, int side) { return side == 0 ? major.pairs[pair].segmentA : major.pairs[pair].segmentB; };
 
+  // Each side's shields to their geometric directions, in the side's own sphere frame
+  // (shield_layout.h), so that the rigid alignment compares layouts tied to the shapes.
+  for (AlignedPair& ap : out.pairs)
+    for (int side = 0; side < 2; ++side) {
+      AlignedSphere& s = sideOf(ap, side);
+      s.aligned = s.merged.sphere;
+      s.vertexSegment = s.merged.vertexSegment;
+      if (options.layout) s.layoutOwn = layOutShields(s.aligned, shieldDirections(s.aligned), options.shieldLayout);
+    }
+  report(progress, "align", 0.1);
+
   // Stage 4a: the rigid alignment, parent before child (Alg. 6).
+  // Once a pair's rotation is known, B's sphere goes into the pair's frame and both sides' shields
+  // of its children half way between their two places (shield_layout.h), before the children's
+  // R⊥ are chosen against them: the common loops below then start near each other, and Eq. 6.5's
+  // parent terms see the twist of the loops rather than the offset of the shields.
+  auto settle = [&](int p) {
+    AlignedPair& ap = out.pairs[p];
+    for (Vec3& x : ap.b.aligned.sphere) x = (ap.b.rotation * x).normalized();
+    if (!options.layout || children[p].empty()) return;
+    SegmentSphere* on[2] = {&ap.a.aligned, &ap.b.aligned};
+    std::vector<Vec3> goal[2] = {std::vector<Vec3>(on[0]->shields.size()), std::vector<Vec3>(on[1]->shields.size())};
+    for (int c : children[p]) {
+      const int k[2] = {shieldIndex(*on[0], segmentOf(c, 0)), shieldIndex(*on[1], segmentOf(c, 1))};
+      const Vec3 mid = on[0]->sphere[on[0]->shields[k[0]].representative] + on[1]->sphere[on[1]->shields[k[1]].representative];
+      for (int side = 0; side < 2; ++side) goal[side][k[side]] = mid.normalized();
+    }
+    for (int side = 0; side < 2; ++side)
+      sideOf(ap, side).layoutHalfway = layOutShields(*on[side], goal[side], options.shieldLayout);
+  };
   std::vector<Vec3> axisA(P, Vec3::Zero());
   for (int p : order) {
     AlignedPair& ap = out.pairs[p];
-    const SegmentSphere& A = ap.a.merged.sphere;
-    const SegmentSphere& B = ap.b.merged.sphere;
+    const SegmentSphere& A = ap.a.aligned;
+    const SegmentSphere& B = ap.b.aligned;
     std::vector<Vec3> childA, childB;
     for (int c : children[p]) {
       childA.push_back(A.sphere[shieldOf(A, segmentOf(c, 0)).representative]);
@@ -210,17 +265,18 @@ Alignment alignCharacters(const SphereParameterization& pa, const SphereParamete
       const RootRotation r = rootRotation(childA, childB, options.rootRotation);
       ap.b.rotation = r.rotation;
       ap.cost = r.cost;
+      settle(p);
       continue;
     }
     const int parent = major.pairs[p].parent;
     const AlignedPair& pp = out.pairs[parent];
     const Vec3 a = boneAxis(A), b = boneAxis(B);
     axisA[p] = a;
-    const std::vector<int> onParentA = loopOnParent(A, pp.a.merged.sphere, shieldOf(pp.a.merged.sphere, segmentOf(p, 0)));
-    const std::vector<int> onParentB = loopOnParent(B, pp.b.merged.sphere, shieldOf(pp.b.merged.sphere, segmentOf(p, 1)));
+    const std::vector<int> onParentA = loopOnParent(A, pp.a.aligned, shieldOf(pp.a.aligned, segmentOf(p, 0)));
+    const std::vector<int> onParentB = loopOnParent(B, pp.b.aligned, shieldOf(pp.b.aligned, segmentOf(p, 1)));
     const std::vector<Vec3> loopA = positions(A.sphere, A.parentLoop, Mat3::Identity());
-    const std::vector<Vec3> partnerA = positions(pp.a.merged.sphere.sphere, onParentA, Mat3::Identity());
-    const std::vector<Vec3> partnerB = positions(pp.b.merged.sphere.sphere, onParentB, pp.b.rotation);
+    const std::vector<Vec3> partnerA = positions(pp.a.aligned.sphere, onParentA, Mat3::Identity());
+    const std::vector<Vec3> partnerB = positions(pp.b.aligned.sphere, onParentB, Mat3::Identity());  // (settled)
     Mat3 r;
     if (options.piecewise) {
       std::vector<Vec3> fa{a}, fb{b};
@@ -244,16 +300,10 @@ Alignment alignCharacters(const SphereParameterization& pa, const SphereParamete
     std::vector<Vec3> turnedB;
     for (const Vec3& c : childB) turnedB.push_back(r * c);
     ap.cost = BoneAxisCost({a, loopA, partnerA, loopB, partnerB, childA, turnedB}, options.boneAxis)(0);
+    settle(p);
   }
 
-  // Both sides in the pair's frame.
-  for (AlignedPair& ap : out.pairs)
-    for (int side = 0; side < 2; ++side) {
-      AlignedSphere& s = sideOf(ap, side);
-      s.aligned = s.merged.sphere;
-      s.vertexSegment = s.merged.vertexSegment;
-      for (Vec3& x : s.aligned.sphere) x = (s.rotation * x).normalized();
-    }
+  report(progress, "align", 0.2);
 
   // Stage 4b: one common loop per boundary, inserted on both sides of it on both spheres, with
   // every common vertex's target half way between its two sides.
@@ -289,8 +339,9 @@ Alignment alignCharacters(const SphereParameterization& pa, const SphereParamete
       }
     }
     const int halfway = static_cast<int>(halfways.size());  // this boundary's: + level
-    halfways.emplace_back(side[0][0], side[0][1], false);
-    halfways.emplace_back(side[1][0], side[1][1], true);
+    halfways.emplace_back(side[0][0], side[0][1]);
+    halfways.emplace_back(side[1][0], side[1][1], above[0]->sphere[shieldOf(*above[0], segmentOf(p, 0)).representative],
+                          above[1]->sphere[shieldOf(*above[1], segmentOf(p, 1)).representative]);
     std::vector<Vec3> target[2];
     for (int level = 0; level < 2; ++level)
       for (std::size_t k = 0; k < common.size(); ++k) target[level].push_back(halfways[halfway + level].target(k, 0, 0.5));
@@ -355,6 +406,8 @@ Alignment alignCharacters(const SphereParameterization& pa, const SphereParamete
         std::size_t i = 0;
         for (std::size_t k = 0; k < E; ++k)
           for (double f : extra[k]) t.push_back({added[side][level][i++], halfway + level, int(k), f, level == 1});
+        if (level == 1)  // the shield's representative copy, to the blend's centre
+          t.push_back({shieldOf(sideOf(pp, side).aligned, segmentOf(p, side)).representative, halfway + 1, -1, 0, true});
       }
   }
 
@@ -370,17 +423,23 @@ Alignment alignCharacters(const SphereParameterization& pa, const SphereParamete
       AlignedSphere& s = sideOf(ap, side);
       if (options.maxEdgeArc > 0) s.refined = refineLongEdges(s.aligned, options.maxEdgeArc, &s.vertexSegment);
     }
-    auto attempt = [&](int side, double w, SegmentSphere& sphere, ExactAlignmentStats& stats) {
+    auto attempt = [&](int side, double w, SegmentSphere& sphere, std::vector<int>& vertexSegment,
+                       ExactAlignmentStats& stats) {
       const std::vector<TargetRef>& refs = targets[2 * p + side];
       if (refs.empty()) return true;
       std::vector<int> vertex;
       std::vector<Vec3> target;
-      for (const TargetRef& r : refs)
-        vertex.push_back(r.vertex), target.push_back(halfways[r.loop].target(r.k, r.f, r.parentLevel ? w : 0.5));
+      auto weight = [&](const TargetRef& r) { return r.parentLevel ? w : 0.5; };
+      for (const TargetRef& r : refs) vertex.push_back(r.vertex), target.push_back(halfways[r.loop].target(r.k, r.f, weight(r)));
+      // The flow runs through the family of loops from this side's (w = 0 for A, 1 for B).
+      const BoundaryPath path = [&](std::size_t i, double t) {
+        const TargetRef& r = refs[i];
+        return halfways[r.loop].target(r.k, r.f, side == 0 ? t * weight(r) : 1 - t * (1 - weight(r)));
+      };
       try {
         stats = alignExactly(sphere, vertex, target,
                              "aligning " + sideName(side) + "'s sphere of segment " + std::to_string(sphere.segment),
-                             options.exact);
+                             options.exact, path, &vertexSegment);
         return true;
       } catch (const InvariantError&) {
         if (children[p].empty()) throw;  // no weight to choose
@@ -392,11 +451,14 @@ Alignment alignCharacters(const SphereParameterization& pa, const SphereParamete
     std::string failure;
     for (int tries = 0; tries < options.weightTries && !done; ++tries) {
       SegmentSphere trial[2] = {ap.a.aligned, ap.b.aligned};
+      std::vector<int> trialSegment[2] = {ap.a.vertexSegment, ap.b.vertexSegment};
       ExactAlignmentStats stats[2];
-      const bool okA = attempt(0, w, trial[0], stats[0]);
-      const bool okB = okA && attempt(1, w, trial[1], stats[1]);
+      const bool okA = attempt(0, w, trial[0], trialSegment[0], stats[0]);
+      const bool okB = okA && attempt(1, w, trial[1], trialSegment[1], stats[1]);
       if (okA && okB) {
         ap.a.aligned = std::move(trial[0]), ap.b.aligned = std::move(trial[1]);
+        ap.a.vertexSegment = std::move(trialSegment[0]), ap.b.vertexSegment = std::move(trialSegment[1]);
+        ap.a.refined += stats[0].refined, ap.b.refined += stats[1].refined;
         ap.a.exact = stats[0], ap.b.exact = stats[1];
         ap.parentWeight = w;
         done = true;
@@ -436,6 +498,33 @@ Alignment alignCharacters(const SphereParameterization& pa, const SphereParamete
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return out;
+}
+
+}  // namespace
+
+Alignment alignCharacters(const SphereParameterization& pa, const SphereParameterization& pb, const MajorPairs& major,
+                          const AlignOptions& options, const ProgressFn& progress) {
+  options.validate();
+  AlignOptions plain = options;
+  plain.layout = false;
+  if (!options.layout) return alignOnce(pa, pb, major, plain, progress);
+  // The spheres as stage 2 left them first (the quicker, when it goes through), and with the
+  // layout when that fails: stage 2 is chaotic (issue 4); the built-in quadruped↔hexapod's full
+  // pairing needs the layout, while the built-in biped↔quadruped by roots and heads goes through
+  // without it and, in the browser's build, not with it. The first failure is the one reported.
+  std::exception_ptr first;
+  try {
+    return alignOnce(pa, pb, major, plain, progress);
+  } catch (const InvariantError&) {
+    first = std::current_exception();
+  } catch (const InputError&) {  // (a degenerate RBF system: boundary vertices a hair apart)
+    first = std::current_exception();
+  }
+  try {
+    return alignOnce(pa, pb, major, options, progress);
+  } catch (const std::exception&) {
+    std::rethrow_exception(first);
+  }
 }
 
 }  // namespace sm

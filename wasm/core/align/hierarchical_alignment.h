@@ -15,20 +15,28 @@
 //  - Piece-wise baseline (the reference's comparison, after Chen et al.): every pair on its own,
 //    by Eq. 6.1 over its own features — its bone axis and its paired children's representative
 //    vertices — with no R⊥ and no parent-space term.
+// Before the rigid alignment, each side's shields are
+// laid out on its major spheres
+// (shield_layout.h): shrunk about their representative copies and dragged to the geometric
+// directions of the children, so that where a child sits on its parent's sphere is tied to the
+// shape and not to what stage 2's area spreading did with it. Once a pair's rotation is known,
+// B's sphere goes into the pair's frame and both sides' shields of its children are dragged half
+// way between their two places, before the children's R⊥ are chosen against them.
 // Then the exact alignment (§6.2.2) per boundary: one common loop by polar angle (boundary_merge.h),
 // the other side's vertices inserted on each side's boundary edges on both the child sphere and
 // the parent sphere, common vertices added where a common edge is longer than maxEdgeArc on any
-// of the four spheres, and every common vertex half way between its two sides (the targets of
-// Eq. 6.3; on the parent sphere along the midpoint curve of the two loops, see HalfwayLoop in the
-// .cpp); then long edges are refined (edge_refinement.h) and every other vertex follows the RBF
-// field (exact_alignment.h), folds prevented. When one side of a sphere cannot reach its
-// children's half-way loops without a fold, a point nearer to that side is tried (the weight is
-// reported); if none works, InvariantError names the spheres.
+// of the four spheres, and every common vertex's target half way between its two sides (the
+// targets of Eq. 6.3; on the parent sphere by a polar blend about the shields' representative
+// copies, see HalfwayLoop in the .cpp, which keeps every intermediate loop simple; the copies go
+// to the blend's centre); then long edges are refined (edge_refinement.h) and every other vertex
+// follows the RBF field (exact_alignment.h), folds prevented, the boundary following the blend.
+// When one side of a sphere cannot reach its children's half-way loops without a fold, a point
+// nearer to that side is tried (the weight is reported); if none works, InvariantError names the
+// spheres. All this is first run on the spheres as merged, and only when that fails once more with
+// the layout (AlignOptions::layout).
 //
-// Known limit (issue 5): the two characters' stage-2 embeddings can place a child's shield on the
-// parent sphere far apart (a radian and more, also for two characters of one rig), and straight
-// paths between such layouts cross; on the full hand-made pairings of tests/pairs the root
-// spheres then cannot be aligned and this throws.
+// Known limit (issue 5): on the full hand-made pairings of tests/pairs some spheres still cannot
+// be aligned and this throws (see the issue notes for which and why).
 //
 // Invariants (checked): after merging and after alignment, every sphere bijective; corresponding
 // boundaries coincide (boundary_gap.h) within 1e-9 rad in the same cyclic order, on the parent
@@ -41,6 +49,7 @@
 #include "align/boundary_merge.h"
 #include "align/exact_alignment.h"
 #include "align/root_rotation.h"
+#include "align/shield_layout.h"
 #include "common/progress.h"
 #include "merge/sphere_merge.h"
 #include "pairing/major_pairs.h"
@@ -59,6 +68,11 @@ struct AlignOptions {
   double maxEdgeArc = 0.2;
   /// Weights tried per sphere for its children's loops (half way first, then bisection), >= 1.
   int weightTries = 3;
+  /// Lay the shields out before the exact alignment (shield_layout.h): each side's to its
+  /// geometric directions before the rigid alignment, both half way after it — when the
+  /// alignment without it fails (Alignment::layout says which went through).
+  bool layout = true;
+  ShieldLayoutOptions shieldLayout;
   /// Throws InputError naming the first option out of range.
   void validate() const;
 };
@@ -75,6 +89,8 @@ struct AlignedSphere {
   std::vector<int> vertexSegment;  // per vertex of `aligned`, as MergedSphere::vertexSegment
   std::vector<BoundaryPoint> inserted;
   ExactAlignmentStats exact;
+  ShieldLayoutStats layoutOwn;      // its shields to their geometric directions (own frame)
+  ShieldLayoutStats layoutHalfway;  // … then half way to the other side's (pair's frame)
   int refined = 0;  // edges split before the exact alignment
 };
 
@@ -93,6 +109,7 @@ struct AlignedPair {
 
 struct Alignment {
   bool piecewise = false;
+  bool layout = false;  // whether the shields were laid out (only when the alignment without failed)
   MajorPairs major;
   std::vector<AlignedPair> pairs;  // in MajorPairs::pairs order
   int invertedAfterMerge = 0;

@@ -119,6 +119,8 @@ int relaxDistortion(SegmentSphere& sphere, const ProgressiveMesh& mesh, const Di
     if (!mesh.isTriangleActive(t) || sphere.triangleRole[t] == Role::Cap) continue;
     const auto& tri = mesh.triangle(t);
     rest[t] = flatten(restPosition[tri[0]], restPosition[tri[1]], restPosition[tri[2]]);
+    if (sphere.triangleRole[t] == Role::Shield && options.shieldArea != 1)
+      for (Vec2& corner : rest[t]) corner *= std::sqrt(options.shieldArea);
     counted[t] = 1;
     if (sphere.triangleRole[t] == Role::Own) ownArea += restArea(rest[t]), ++own;
   }

@@ -53,6 +53,9 @@ struct DistortionRelaxOptions {
   /// shortest arc (0: every vertex every sweep).
   double settled = 1e-3;
   double areaFloor = 1e-2;   // rest areas below this share of the mean become equilateral
+  /// Shield triangles' rest areas are scaled by this (> 0; 1 in stage 2). The alignment's shield
+  /// layout makes shields small, so that they can move past one another.
+  double shieldArea = 1;
   /// Moves keep det(x, p, q) >= margin · (longest chord)² in every triangle (or no worse than
   /// before where one is already below), as kernel_search.h does: a needle left on the sphere
   /// leaves a later insertion next to it no room.

@@ -1,0 +1,92 @@
+#include "sphere/untangle.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "mesh/predicates.h"
+#include "sphere/kernel_center.h"
+#include "sphere/sphere_check.h"
+
+namespace sm {
+
+int fattenNeedles(SegmentSphere& s, const std::vector<uint8_t>& held, double thinness) {
+  const int V = static_cast<int>(s.sphere.size());
+  std::vector<std::vector<int>> around(V);
+  for (std::size_t t = 0; t < s.triangles.size(); ++t)
+    for (int v : s.triangles[t]) around[v].push_back(static_cast<int>(t));
+  auto quality = [&](const std::array<int, 3>& t) {
+    const Vec3 &a = s.sphere[t[0]], &b = s.sphere[t[1]], &c = s.sphere[t[2]];
+    const double longest = std::max({(a - b).squaredNorm(), (b - c).squaredNorm(), (c - a).squaredNorm()});
+    return a.dot(b.cross(c)) / longest;
+  };
+  int moved = 0;
+  for (const auto& t : s.triangles) {
+    if (quality(t) > thinness) continue;
+    for (int v : t) {
+      if ((!held.empty() && held[v]) || quality(t) > thinness) continue;
+      std::vector<std::array<Vec3, 2>> edges;
+      double worst = 1;
+      for (int r : around[v]) {
+        const auto& tri = s.triangles[r];
+        const int k = tri[0] == v ? 0 : tri[1] == v ? 1 : 2;
+        edges.push_back({s.sphere[tri[(k + 1) % 3]], s.sphere[tri[(k + 2) % 3]]});
+        worst = std::min(worst, quality(tri));
+      }
+      Vec3 centre;
+      double depth;
+      if (!kernelCenter(s.sphere[v], edges, 0.5, centre, depth)) continue;
+      const Vec3 was = s.sphere[v];
+      s.sphere[v] = centre;
+      bool better = true;
+      for (int r : around[v]) {
+        const auto& tri = s.triangles[r];
+        better = better && orientSphere(s.sphere[tri[0]], s.sphere[tri[1]], s.sphere[tri[2]]) > 0 && quality(tri) > worst;
+      }
+      if (better) ++moved;
+      else s.sphere[v] = was;
+    }
+  }
+  return moved;
+}
+
+bool untangle(SegmentSphere& s, const std::vector<uint8_t>& held, int rounds, double thinness) {
+  const int V = static_cast<int>(s.sphere.size());
+  auto folded = [&](const std::array<int, 3>& t) {
+    const Vec3 &a = s.sphere[t[0]], &b = s.sphere[t[1]], &c = s.sphere[t[2]];
+    if (orientSphere(a, b, c) <= 0) return true;
+    if (thinness <= 0) return false;
+    const double longest = std::max({(a - b).squaredNorm(), (b - c).squaredNorm(), (c - a).squaredNorm()});
+    return a.dot(b.cross(c)) <= thinness * longest;
+  };
+  std::vector<std::vector<int>> around;
+  for (int round = 0; round < rounds; ++round) {
+    std::vector<int> corners;
+    for (const auto& t : s.triangles)
+      if (folded(t))
+        for (int v : t)
+          if (held.empty() || !held[v]) corners.push_back(v);
+    if (corners.empty()) break;
+    if (around.empty()) {
+      around.resize(V);
+      for (std::size_t t = 0; t < s.triangles.size(); ++t)
+        for (int v : s.triangles[t]) around[v].push_back(static_cast<int>(t));
+    }
+    std::sort(corners.begin(), corners.end());
+    corners.erase(std::unique(corners.begin(), corners.end()), corners.end());
+    for (int v : corners) {
+      std::vector<std::array<Vec3, 2>> edges;
+      for (int t : around[v]) {
+        const auto& tri = s.triangles[t];
+        const int k = tri[0] == v ? 0 : tri[1] == v ? 1 : 2;
+        edges.push_back({s.sphere[tri[(k + 1) % 3]], s.sphere[tri[(k + 2) % 3]]});
+      }
+      Vec3 centre;
+      double depth;
+      if (kernelCenter(s.sphere[v], edges, 0.5, centre, depth)) s.sphere[v] = centre;
+    }
+  }
+  return countInverted(s) == 0 && std::abs(coverage(s) - 1) <= 1e-6;
+}
+
+}  // namespace sm
