@@ -16,8 +16,6 @@
 namespace sm {
 namespace {
 
-bool bijective(const SegmentSphere& s) { return countInverted(s) == 0 && std::abs(coverage(s) - 1) <= 1e-6; }
-
 bool counterClockwise(const SegmentSphere& s, const std::array<int, 3>& t) {
   return orientSphere(s.sphere[t[0]], s.sphere[t[1]], s.sphere[t[2]]) > 0;
 }
@@ -41,7 +39,7 @@ ExactAlignmentStats alignExactly(SegmentSphere& sphere, std::span<const int> bou
   int V = static_cast<int>(sphere.sphere.size());
   if (boundary.size() != targets.size() || boundary.empty())
     throw InputError(what + ": exact alignment needs one target per boundary vertex");
-  if (!bijective(sphere)) throw InvariantError(what + ": not bijective before the exact alignment");
+  if (!isBijective(sphere)) throw InvariantError(what + ": not bijective before the exact alignment");
   std::vector<uint8_t> isBoundary(V, 0);
   std::vector<Vec3> centres, moves;
   bool near = true;
@@ -74,7 +72,7 @@ ExactAlignmentStats alignExactly(SegmentSphere& sphere, std::span<const int> bou
     for (std::size_t k = 0; k < boundary.size(); ++k) end[boundary[k]] = targets[k];
     stats.rbfMaxDisplacement = spanOf(end);
     sphere.sphere = end;
-    if (bijective(sphere)) return stats;
+    if (isBijective(sphere)) return stats;
   } else {
     for (std::size_t k = 0; k < boundary.size(); ++k) end[boundary[k]] = targets[k];
   }
@@ -138,7 +136,7 @@ ExactAlignmentStats alignExactly(SegmentSphere& sphere, std::span<const int> bou
       const RbfDisplacement stepField(from, by, options.rbf);
       for (int v = 0; v < V; ++v) trial[v] = isBoundary[v] ? path(v, std::max(at[indexOf[v]], next)) : stepField.displace(current[v]);
       sphere.sphere = trial;
-      if (bijective(sphere) || untangle(sphere, isBoundary)) {
+      if (isBijective(sphere) || untangle(sphere, isBoundary)) {
         for (double& s : at) s = std::max(s, next);
         relaxDistortion(sphere, mesh, options.relax);
         current = sphere.sphere;
@@ -202,7 +200,7 @@ ExactAlignmentStats alignExactly(SegmentSphere& sphere, std::span<const int> bou
   sphere.vertexRole = roles;
   if (!near) stats.rbfMaxDisplacement = spanOf(sphere.sphere);
   stats.inverted = countInverted(sphere);
-  if (!bijective(sphere)) throw InvariantError(what + ": not bijective after the exact alignment");
+  if (!isBijective(sphere)) throw InvariantError(what + ": not bijective after the exact alignment");
   return stats;
 }
 

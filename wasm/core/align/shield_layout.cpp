@@ -15,29 +15,20 @@ namespace {
 
 using Role = SegmentSphere::VertexRole;
 
-bool bijective(const SegmentSphere& s) { return countInverted(s) == 0 && std::abs(coverage(s) - 1) <= 1e-6; }
-
-// The least det(a, b, c) / (longest chord)² over the triangles: a step must not leave a needle
-// that a later rounding (the rotation into the pair's frame) could flip.
+// The least triangleThinness over the triangles: a step must not leave a needle that a later
+// rounding (the rotation into the pair's frame) could flip.
 double thinnest(const SegmentSphere& s) {
   double q = 1;
-  for (const auto& t : s.triangles) {
-    const Vec3 &a = s.sphere[t[0]], &b = s.sphere[t[1]], &c = s.sphere[t[2]];
-    const double longest = std::max({(a - b).squaredNorm(), (b - c).squaredNorm(), (c - a).squaredNorm()});
-    q = std::min(q, a.dot(b.cross(c)) / longest);
-  }
+  for (const auto& t : s.triangles) q = std::min(q, triangleThinness(s.sphere[t[0]], s.sphere[t[1]], s.sphere[t[2]]));
   return q;
 }
 
-}  // namespace
-
+// The normalized mean of the shield's loop.
 Vec3 shieldCentre(const SegmentSphere& s, const SegmentSphere::Shield& shield) {
   Vec3 c = Vec3::Zero();
   for (int v : shield.loop) c += s.sphere[v];
   return c.norm() > 1e-12 ? Vec3(c.normalized()) : s.sphere[shield.representative];
 }
-
-namespace {
 
 double shieldRadius(const SegmentSphere& s, const SegmentSphere::Shield& shield) {
   const Vec3 c = shieldCentre(s, shield);
@@ -117,7 +108,7 @@ ShieldLayoutStats layOutShields(SegmentSphere& s, std::span<const Vec3> targets,
   ShieldLayoutStats stats;
   if (S == 0) return stats;
   // (A rotation into the pair's frame can flip a needle that merging left: untangle it first.)
-  if (!bijective(s) && !untangle(s, {})) throw InvariantError(what + ": not bijective before the layout");
+  if (!isBijective(s) && !untangle(s, {})) throw InvariantError(what + ": not bijective before the layout");
   const int V = static_cast<int>(s.sphere.size());
 
   // Held by the fall-off: every shield (rigid with its own drag only), the parent loop, the cap.
@@ -160,7 +151,7 @@ ShieldLayoutStats layOutShields(SegmentSphere& s, std::span<const Vec3> targets,
           const double to = std::max(options.shrinkRadius, factor * r);
           s.sphere[v] = (std::cos(to) * c + std::sin(to) * t).normalized();
         }
-        ok = thinnest(s) >= floor && bijective(s);
+        ok = thinnest(s) >= floor && isBijective(s);
         if (!ok) s.sphere = saved;
       }
       if (!ok) break;
@@ -182,7 +173,6 @@ ShieldLayoutStats layOutShields(SegmentSphere& s, std::span<const Vec3> targets,
     return m;
   };
   stats.before = farthest();
-
 
   for (; stats.rounds < options.maxRounds; ++stats.rounds) {
     double moved = 0;
@@ -210,7 +200,7 @@ ShieldLayoutStats layOutShields(SegmentSphere& s, std::span<const Vec3> targets,
           }
           s.sphere[v] = w > 0 ? Vec3((Eigen::AngleAxisd(w * step, axis) * saved[v]).normalized()) : saved[v];
         }
-        if (thinnest(s) >= floor && bijective(s)) break;
+        if (thinnest(s) >= floor && isBijective(s)) break;
         s.sphere = saved;
         if (tries == options.halvings) step = 0;
       }
@@ -221,7 +211,7 @@ ShieldLayoutStats layOutShields(SegmentSphere& s, std::span<const Vec3> targets,
     if (moved == 0) break;  // every shield that is not there is blocked
   }
   s.vertexRole = roles;
-  if (!bijective(s)) throw InvariantError(what + ": not bijective after the layout");
+  if (!isBijective(s)) throw InvariantError(what + ": not bijective after the layout");
   stats.after = farthest();
   return stats;
 }

@@ -6,8 +6,8 @@
 // legs' shields a radian and more apart after the rigid alignment (issue 5, measured on
 // horse↔deer), the half-way loops cross, and no fold-free straight-path flow reaches them.
 //
-// This drags each shield (its representative copy and its loop), by its centre (the normalized
-// mean of its loop), toward a target: first, on each
+// This first shrinks each shield (its representative copy and its loop) about the copy, moved to
+// the middle of its kernel, and then drags it, by the copy, toward a target: first, on each
 // side, its geometric direction — the direction of the child's loop centroid from the sphere's
 // own vertices' centroid, in the sphere frame, the way the root's base shape is projected by rays
 // — and then, after the rigid alignment, the point half way between the two sides. A drag step
@@ -50,14 +50,10 @@ struct ShieldLayoutOptions {
 };
 
 struct ShieldLayoutStats {
-  double before = 0;  // rad: the farthest shield's centre from its target, before
+  double before = 0;  // rad: the farthest representative copy from its target, after the shrink
   double after = 0;   // … and after
   int rounds = 0;
 };
-
-/// The shield's centre: the normalized mean of its loop's sphere positions (its representative
-/// copy need not be near it: the copy can sit anywhere inside the loop).
-Vec3 shieldCentre(const SegmentSphere& sphere, const SegmentSphere::Shield& shield);
 
 /// Per shield of `sphere` (in sphere.shields order): the unit direction, in the sphere frame, of
 /// the child's loop centroid seen from the centroid of the sphere's own vertices (bind positions).

@@ -1,5 +1,7 @@
 #include "sphere/sphere_check.h"
 
+#include <algorithm>
+
 #include <cmath>
 #include <numbers>
 
@@ -30,6 +32,15 @@ double coverage(const SegmentSphere& sphere, const ProgressiveMesh* mesh) {
   double area = 0;
   forTriangles(sphere, mesh, [&](const Vec3& a, const Vec3& b, const Vec3& c) { area += sphericalArea(a, b, c); });
   return area / (4 * std::numbers::pi);
+}
+
+bool isBijective(const SegmentSphere& sphere, const ProgressiveMesh* mesh) {
+  return countInverted(sphere, mesh) == 0 && std::abs(coverage(sphere, mesh) - 1) <= 1e-6;
+}
+
+double triangleThinness(const Vec3& a, const Vec3& b, const Vec3& c) {
+  const double longest = std::max({(a - b).squaredNorm(), (b - c).squaredNorm(), (c - a).squaredNorm()});
+  return a.dot(b.cross(c)) / longest;
 }
 
 void requireBijective(const SegmentSphere& sphere, const ProgressiveMesh* mesh, const std::string& when) {

@@ -17,6 +17,13 @@ int countInverted(const SegmentSphere& sphere, const ProgressiveMesh* mesh = nul
 /// Σ spherical areas / 4π over the same triangles (1 for a bijective embedding). Cost: O(F).
 double coverage(const SegmentSphere& sphere, const ProgressiveMesh* mesh = nullptr);
 
+/// Whether the embedding is bijective: no triangle inverted and coverage 1 (to 1e-6).
+bool isBijective(const SegmentSphere& sphere, const ProgressiveMesh* mesh = nullptr);
+
+/// det(a, b, c) / (longest chord)²: how far a spherical triangle is from a needle (≤ 0: folded or
+/// degenerate). Rounding (a rotation of the sphere) can flip a triangle whose value is near 0.
+double triangleThinness(const Vec3& a, const Vec3& b, const Vec3& c);
+
 /// Throws InvariantError naming `when` if the embedding is not bijective.
 void requireBijective(const SegmentSphere& sphere, const ProgressiveMesh* mesh, const std::string& when);
 

@@ -15,11 +15,7 @@ int fattenNeedles(SegmentSphere& s, const std::vector<uint8_t>& held, double thi
   std::vector<std::vector<int>> around(V);
   for (std::size_t t = 0; t < s.triangles.size(); ++t)
     for (int v : s.triangles[t]) around[v].push_back(static_cast<int>(t));
-  auto quality = [&](const std::array<int, 3>& t) {
-    const Vec3 &a = s.sphere[t[0]], &b = s.sphere[t[1]], &c = s.sphere[t[2]];
-    const double longest = std::max({(a - b).squaredNorm(), (b - c).squaredNorm(), (c - a).squaredNorm()});
-    return a.dot(b.cross(c)) / longest;
-  };
+  auto quality = [&](const std::array<int, 3>& t) { return triangleThinness(s.sphere[t[0]], s.sphere[t[1]], s.sphere[t[2]]); };
   int moved = 0;
   for (const auto& t : s.triangles) {
     if (quality(t) > thinness) continue;
@@ -50,15 +46,9 @@ int fattenNeedles(SegmentSphere& s, const std::vector<uint8_t>& held, double thi
   return moved;
 }
 
-bool untangle(SegmentSphere& s, const std::vector<uint8_t>& held, int rounds, double thinness) {
+bool untangle(SegmentSphere& s, const std::vector<uint8_t>& held, int rounds) {
   const int V = static_cast<int>(s.sphere.size());
-  auto folded = [&](const std::array<int, 3>& t) {
-    const Vec3 &a = s.sphere[t[0]], &b = s.sphere[t[1]], &c = s.sphere[t[2]];
-    if (orientSphere(a, b, c) <= 0) return true;
-    if (thinness <= 0) return false;
-    const double longest = std::max({(a - b).squaredNorm(), (b - c).squaredNorm(), (c - a).squaredNorm()});
-    return a.dot(b.cross(c)) <= thinness * longest;
-  };
+  auto folded = [&](const std::array<int, 3>& t) { return orientSphere(s.sphere[t[0]], s.sphere[t[1]], s.sphere[t[2]]) <= 0; };
   std::vector<std::vector<int>> around;
   for (int round = 0; round < rounds; ++round) {
     std::vector<int> corners;
@@ -86,7 +76,7 @@ bool untangle(SegmentSphere& s, const std::vector<uint8_t>& held, int rounds, do
       if (kernelCenter(s.sphere[v], edges, 0.5, centre, depth)) s.sphere[v] = centre;
     }
   }
-  return countInverted(s) == 0 && std::abs(coverage(s) - 1) <= 1e-6;
+  return isBijective(s);
 }
 
 }  // namespace sm

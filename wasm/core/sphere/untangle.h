@@ -16,13 +16,10 @@ namespace sm {
 
 /// Returns whether `sphere` is bijective afterwards (every triangle strictly counter-clockwise by
 /// the exact predicate, coverage 1). `held[v]` (size V, or empty: none) keeps vertex v where it
-/// is. With thinness > 0, triangles with det(a, b, c) <= thinness · (longest chord)², folded or
-/// not, are treated the same way (fattened while the sphere is still bijective, so that a later
-/// rounding cannot flip them). Cost: O(F) per round (rounds >= 1).
-bool untangle(SegmentSphere& sphere, const std::vector<uint8_t>& held, int rounds = 4, double thinness = 0);
+/// is. Cost: O(F) per round (rounds >= 1).
+bool untangle(SegmentSphere& sphere, const std::vector<uint8_t>& held, int rounds = 4);
 
-/// On a bijective sphere: every corner of a triangle with det(a, b, c) <= thinness · (longest
-/// chord)² that is not held goes to the deepest point of its kernel when that leaves its ring
+/// On a bijective sphere: every corner of a triangle with triangleThinness <= thinness that is not held goes to the deepest point of its kernel when that leaves its ring
 /// counter-clockwise and its thinnest triangle fatter. Returns the vertices moved. Cost: O(F).
 int fattenNeedles(SegmentSphere& sphere, const std::vector<uint8_t>& held, double thinness);
 
