@@ -566,7 +566,11 @@ TEST(AlignRbf, CoplanarAndFewCentres) {
 TEST(AlignRbf, BadInput) {
   const std::vector<Vec3> c = {X, Y}, d = {Z, Z}, dup = {X, X}, one = {Z};
   EXPECT_THROW(sm::RbfDisplacement(c, one), sm::InputError);
-  EXPECT_THROW(sm::RbfDisplacement(dup, d), sm::InputError);
+  // Coincident centres make the system singular: the field is not fitted and moves nothing.
+  const sm::RbfDisplacement singular(dup, d);
+  EXPECT_FALSE(singular.fitted());
+  EXPECT_EQ(singular.evaluate(Y), Vec3::Zero());
+  EXPECT_EQ(singular.displace(Y), Y);
   EXPECT_THROW(sm::RbfDisplacement({}, {}), sm::InputError);
   EXPECT_THROW(sm::RbfDisplacement(std::vector<Vec3>{X, 2 * Y}, d), sm::InputError);
   EXPECT_THROW(sm::RbfDisplacement(c, std::vector<Vec3>{Z, Vec3(NAN, 0, 0)}), sm::InputError);

@@ -2,8 +2,10 @@
 // refinement, the exact alignment with its fold prevention, and alignCharacters on real spheres.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <numbers>
 
 #include "align/align_json.h"
@@ -21,6 +23,7 @@
 #include "sphere/progressive_mesh.h"
 #include "sphere/sphere_check.h"
 #include "sphere/spherical_geometry.h"
+#include "test_support.h"
 
 namespace {
 
@@ -208,6 +211,27 @@ TEST(EdgeRefinement, SplitsEveryLongEdgeButTheLoopsAndStaysBijective) {
   EXPECT_EQ(coarse.parentLoop, (std::vector<int>{1, 2, 3, 4}));
 }
 
+// Edges between two held vertices that are not loop edges get a free midpoint; loop edges never
+// split. On the octahedron with its equator (the parent loop) and its north pole held: the four
+// edges from the pole.
+TEST(EdgeRefinement, SplitsTheEdgesBetweenHeldVerticesButTheLoops) {
+  sm::SegmentSphere s = octahedron();
+  std::vector<uint8_t> held = {0, 1, 1, 1, 1, 0};
+  EXPECT_EQ(sm::splitEdgesBetween(s, held, nullptr), 0);
+  held[0] = 1;
+  std::vector<int> segment(6, 2);
+  EXPECT_EQ(sm::splitEdgesBetween(s, held, &segment), 4);
+  EXPECT_EQ(s.sphere.size(), 10u);
+  EXPECT_EQ(segment.size(), 10u);
+  expectClosedAndBijective(s);
+  EXPECT_EQ(s.parentLoop, (std::vector<int>{1, 2, 3, 4}));
+  for (int v = 6; v < 10; ++v) EXPECT_NEAR(sm::arcLength(s.sphere[v], Z), kPi / 4, 1e-12);
+  // Asked for by name, a loop edge stays whole and the others split once.
+  EXPECT_TRUE(sm::splitEdges(s, {{1, 2}}, nullptr).empty());
+  EXPECT_EQ(sm::splitEdges(s, {{0, 6}, {1, 5}}, nullptr).size(), 2u);
+  expectClosedAndBijective(s);
+}
+
 // Twisting the boundary loop of a fine sphere: the loop ends exactly at its targets, the sphere
 // stays bijective, small and large twists alike (the large one needs the fold prevention).
 TEST(ExactAlignment, MovesTheBoundaryExactlyAndNeverFolds) {
@@ -229,7 +253,7 @@ TEST(ExactAlignment, MovesTheBoundaryExactlyAndNeverFolds) {
 }
 
 // A wave along the loop (tangential and in latitude): at amplitude 0.9 the field alone folds
-// triangles next to the loop, and the flow with relaxation reaches the same targets without.
+// triangles next to the loop, and the fold prevention reaches the same targets without.
 TEST(ExactAlignment, PreventsTheFoldsOfTheFieldOnAWavyLoop) {
   for (const double amplitude : {0.3, 0.9}) {
     SCOPED_TRACE(amplitude);
@@ -244,8 +268,9 @@ TEST(ExactAlignment, PreventsTheFoldsOfTheFieldOnAWavyLoop) {
     const sm::ExactAlignmentStats st = sm::alignExactly(s, s.parentLoop, targets, "wavy loop");
     expectClosedAndBijective(s);
     for (std::size_t k = 0; k < targets.size(); ++k) EXPECT_LT((s.sphere[s.parentLoop[k]] - targets[k]).norm(), 1e-15);
-    if (amplitude < 0.5) EXPECT_EQ(st.steps, 1);  // the field alone
-    else EXPECT_GT(st.steps, 1);                  // the fold prevention
+    EXPECT_EQ(st.steps, 1);
+    if (amplitude < 0.5) EXPECT_EQ(st.foldedByField, 0);  // the field alone
+    else EXPECT_GT(st.foldedByField, 0);                  // the fold prevention
   }
 }
 
@@ -396,3 +421,49 @@ TEST(AlignCharacters, BuiltinQuadrupedAndHexapodByTheirFullPairingFile) {
   ASSERT_EQ(al.pairs.size(), 11u);
   expectAlignmentInvariants(al);
 }
+
+namespace {
+
+// The hand-made pairings of tests/pairs on the corpus (issue 5, item 7): item 4's invariants
+// after merging and after alignment. Left out because they do not align yet (the issue notes say
+// where they stop): fox–husky, deer–husky and fox–cesium_man in both modes, and the piece-wise
+// mode of horse–deer, alpaca–horse and quadruped–fox.
+struct PairingCase {
+  const char* name;
+  bool piecewise;
+};
+
+void PrintTo(const PairingCase& c, std::ostream* os) { *os << c.name << (c.piecewise ? " piece-wise" : ""); }
+
+class AlignPairingFile : public ::testing::TestWithParam<PairingCase> {};
+
+TEST_P(AlignPairingFile, KeepsTheInvariants) {
+  const std::string name = GetParam().name;
+  const std::string stemA = name.substr(0, name.find('-')), stemB = name.substr(name.find('-') + 1);
+  const std::optional<sm::Character> a = smtest::characterByStem(stemA), b = smtest::characterByStem(stemB);
+  SM_REQUIRE_CORPUS(std::string(a && b ? "present" : ""));
+  const sm::Segmentation segA = sm::segmentCharacter(*a), segB = sm::segmentCharacter(*b);
+  std::ifstream in(std::string(SM_PAIRS_DIR) + "/" + name + ".json");
+  ASSERT_TRUE(in);
+  const sm::Pairing pairing = sm::pairingFromJson(nlohmann::json::parse(in), a->skeleton, b->skeleton);
+  const sm::MajorPairs major = sm::validateMajorPairs(pairing, *a, segA, *b, segB);
+  sm::AlignOptions options;
+  options.piecewise = GetParam().piecewise;
+  const sm::Alignment al = sm::alignCharacters(sm::parameterizeHierarchical(*a, segA), sm::parameterizeHierarchical(*b, segB),
+                                               major, options);
+  EXPECT_EQ(al.pairs.size(), pairing.pairs.size());
+  EXPECT_EQ(al.piecewise, options.piecewise);
+  expectAlignmentInvariants(al);
+}
+
+INSTANTIATE_TEST_SUITE_P(Corpus, AlignPairingFile,
+                         ::testing::Values(PairingCase{"horse-deer", false}, PairingCase{"alpaca-horse", false},
+                                           PairingCase{"cesium_man-biped", false}, PairingCase{"quadruped-fox", false},
+                                           PairingCase{"cesium_man-biped", true}),
+                         [](const ::testing::TestParamInfo<PairingCase>& info) {
+                           std::string n = info.param.name;
+                           std::replace(n.begin(), n.end(), '-', '_');
+                           return n + (info.param.piecewise ? "_piecewise" : "");
+                         });
+
+}  // namespace

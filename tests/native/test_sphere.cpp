@@ -22,6 +22,7 @@
 #include "sphere/sphere_check.h"
 #include "sphere/sphere_json.h"
 #include "sphere/spherical_geometry.h"
+#include "sphere/winslow_untangle.h"
 #include "test_support.h"
 
 namespace {
@@ -167,6 +168,62 @@ TEST(SphereRelax, RestoresAPerturbedOctahedron) {
   EXPECT_EQ(sm::countInverted(s), 0);
   for (const auto& t : tris)
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(sm::arcLength(s.sphere[t[k]], s.sphere[t[(k + 1) % 3]]), kPi / 2, 1e-4);
+}
+
+// Eq. of Garanzha et al. on one triangle: at rest ‖J‖² = 2 and D = 1, so (2 + 2λ) / χ(1, ε);
+// the same for the triangle turned rigidly on the sphere; a mirrored triangle (folded) is finite
+// and costs far more.
+TEST(SphereUntangle, WinslowEnergyOnHandValues) {
+  std::array<sm::Vec3, 3> rest;
+  for (int k = 0; k < 3; ++k) {
+    const double t = 2 * kPi * k / 3;
+    rest[k] = sm::Vec3(0.05 * std::cos(t), 0.05 * std::sin(t), 1).normalized();
+  }
+  const double chi = (1 + std::sqrt(1 + 0.01)) / 2;  // χ(1, 0.1)
+  EXPECT_NEAR(sm::winslowEnergy(rest, rest, 1.0, 1e-12), 4.0, 1e-9);
+  EXPECT_NEAR(sm::winslowEnergy(rest, rest, 3.0, 0.1), 8.0 / chi, 1e-9);
+  const Eigen::AngleAxisd turn(1.1, sm::Vec3(1, 2, 3).normalized());
+  const std::array<sm::Vec3, 3> turned = {turn * rest[0], turn * rest[1], turn * rest[2]};
+  EXPECT_NEAR(sm::winslowEnergy(rest, turned, 1.0, 1e-12), 4.0, 1e-9);
+  const std::array<sm::Vec3, 3> mirrored = {rest[0], rest[2], rest[1]};
+  const double folded = sm::winslowEnergy(rest, mirrored, 1.0, 1e-2);
+  EXPECT_TRUE(std::isfinite(folded));
+  EXPECT_GT(folded, 1e3);
+}
+
+// A real sphere (the built-in quadruped's root) twisted hard about one point: the vertices
+// within 0.5 rad turn by up to 2 rad, which folds triangles; with everything farther held, the
+// untangling makes it bijective again and leaves the held vertices exactly where they are.
+TEST(SphereUntangle, UnfoldsATwistedPatchOfARealSphereWithTheRestHeld) {
+  const sm::Character c = sm::builtinCharacter("quadruped").make();
+  const sm::SphereParameterization p = sm::parameterizeHierarchical(c, sm::segmentCharacter(c));
+  sm::SegmentSphere s = p.spheres[0];
+  ASSERT_TRUE(sm::isBijective(s));
+  const std::vector<sm::Vec3> rest = s.sphere;
+  const sm::Vec3 centre = s.sphere[s.shields[0].loop[0]];
+  std::vector<uint8_t> held(s.sphere.size(), 1);
+  int free = 0;
+  for (std::size_t v = 0; v < s.sphere.size(); ++v) {
+    const double r = sm::arcLength(centre, s.sphere[v]);
+    if (r >= 0.5) continue;
+    held[v] = 0, ++free;
+    const double angle = 2 * (1 - r / 0.5);
+    s.sphere[v] = Eigen::AngleAxisd(angle, centre) * s.sphere[v];
+  }
+  ASSERT_GT(free, 20);
+  ASSERT_GT(sm::countInverted(s), 0);
+  const std::vector<sm::Vec3> twisted = s.sphere;
+  const sm::WinslowUntangleResult r = sm::untangleWinslow(s, rest, held);
+  EXPECT_GT(r.invertedBefore, 0);
+  EXPECT_TRUE(r.bijective);
+  EXPECT_EQ(r.invertedAfter, 0);
+  EXPECT_TRUE(sm::isBijective(s));
+  for (std::size_t v = 0; v < s.sphere.size(); ++v)
+    if (held[v]) EXPECT_EQ(s.sphere[v], twisted[v]);
+  EXPECT_THROW(sm::untangleWinslow(s, std::vector<sm::Vec3>(3, X), held), sm::InputError);
+  sm::WinslowUntangleOptions bad;
+  bad.epsilonDecay = 0;
+  EXPECT_THROW(sm::untangleWinslow(s, rest, held, bad), sm::InputError);
 }
 
 TEST(SphereCone, MaximalVolumeConeCarriesTheLoopByArcLength) {

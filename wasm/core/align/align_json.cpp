@@ -18,6 +18,8 @@ nlohmann::json sideJson(const AlignedSphere& s) {
           {"area_within_2", s.aligned.figures.areaWithin2},
           {"rbf_max_displacement", s.exact.rbfMaxDisplacement},
           {"fold_prevention_steps", foldSteps(s.exact)},
+          {"folded_by_field", s.exact.foldedByField},
+          {"untangle_iterations", s.exact.untangleIterations},
           {"refined_edges", s.refined},
           {"layout_shift_before", s.layoutOwn.before},
           {"layout_rounds", s.layoutOwn.rounds + s.layoutHalfway.rounds},

@@ -13,6 +13,9 @@
 // their orientation (a split point lies on the arc it splits).
 #pragma once
 
+#include <cstdint>
+#include <set>
+#include <utility>
 #include <vector>
 
 #include "sphere/sphere_param.h"
@@ -25,5 +28,17 @@ namespace sm {
 /// shield or the cap (free to move; not on the surface). Returns the number of splits.
 /// Cost: O(splits · F).
 int refineLongEdges(SegmentSphere& sphere, double maxArc, std::vector<int>* vertexSegment);
+
+/// Splits each edge (u, v), u < v, of `which` that is not a loop edge at its midpoint, once;
+/// returns them in the order of the new vertices (the first is vertex V). New vertices as above.
+/// Cost: O(F log F) per pass.
+std::vector<std::pair<int, int>> splitEdges(SegmentSphere& sphere, const std::set<std::pair<int, int>>& which,
+                                            std::vector<int>* vertexSegment);
+
+/// Splits every edge whose two ends are held (`held`, one flag per vertex) but that is not a loop
+/// edge, at its midpoint, so that every triangle has a corner free to move (a fold of a
+/// triangle whose corners are all held cannot be undone). New vertices as above. Returns the
+/// number of splits. Cost: O(F log F) per pass, at most three passes.
+int splitEdgesBetween(SegmentSphere& sphere, const std::vector<uint8_t>& held, std::vector<int>* vertexSegment);
 
 }  // namespace sm

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 #include <vector>
 
 #include "align/edge_refinement.h"
@@ -9,6 +10,7 @@
 #include "common/error.h"
 #include "mesh/predicates.h"
 #include "sphere/untangle.h"
+#include "sphere/winslow_untangle.h"
 #include "sphere/progressive_mesh.h"
 #include "sphere/sphere_check.h"
 #include "sphere/spherical_geometry.h"
@@ -29,6 +31,8 @@ void ExactAlignmentOptions::validate() const {
   if (maxSteps < 1) throw InputError("exact alignment option out of range: maxSteps must be >= 1");
   if (!(refineArc >= 0)) throw InputError("exact alignment option out of range: refineArc must be >= 0");
   if (maxRefinements < 0) throw InputError("exact alignment option out of range: maxRefinements must be >= 0");
+  if (untangleSteps < 1) throw InputError("exact alignment option out of range: untangleSteps must be >= 1");
+  winslow.validate();
   if (relax.maxSweeps < 0) throw InputError("exact alignment option out of range: relaxation sweeps must be >= 0");
 }
 
@@ -55,6 +59,13 @@ ExactAlignmentStats alignExactly(SegmentSphere& sphere, std::span<const int> bou
     moves.push_back(near ? tangentStepTo(sphere.sphere[v], targets[k]) : Vec3::Zero());
   }
   ExactAlignmentStats stats;
+  if (options.untangle) {
+    // Every triangle gets a free corner: the untangling cannot unfold one whose corners are all
+    // on the boundary (an ear of a loop, a fan, an edge between two loops).
+    stats.refined += splitEdgesBetween(sphere, isBoundary, vertexSegment);
+    V = static_cast<int>(sphere.sphere.size());
+    isBoundary.resize(V, 0);
+  }
   std::vector<Vec3> start = sphere.sphere;
   std::vector<Vec3> end(V);
   auto spanOf = [&](const std::vector<Vec3>& to) {
@@ -75,6 +86,75 @@ ExactAlignmentStats alignExactly(SegmentSphere& sphere, std::span<const int> bou
     if (isBijective(sphere)) return stats;
   } else {
     for (std::size_t k = 0; k < boundary.size(); ++k) end[boundary[k]] = targets[k];
+  }
+  if (options.untangle) {
+    // Fold prevention, first: the field's map with its folds removed by Winslow untangling, the
+    // boundary held at its targets (winslow_untangle.h).
+    auto untangled = [&] {
+      for (int round = 0;; ++round) {
+        const WinslowUntangleResult r = untangleWinslow(sphere, start, isBoundary, options.winslow);
+        stats.untangleIterations += r.iterations;
+        if (r.bijective) return true;
+        // Where a few triangles stay folded next to the boundary, their free corners may have no
+        // room (a vertex fanned to a stretch of loop that is not convex from its side): split
+        // those triangles' edges to the boundary, here and in the rest shape, and try again.
+        // (Many folds are not a lack of room; splitting them only makes more.)
+        if (round == options.maxRefinements || r.invertedAfter > options.refineFolded * sphere.triangles.size()) return false;
+        std::set<std::pair<int, int>> folded;
+        for (const auto& t : sphere.triangles)
+          if (orientSphere(sphere.sphere[t[0]], sphere.sphere[t[1]], sphere.sphere[t[2]]) <= 0)
+            for (int k = 0; k < 3; ++k)
+              if (isBoundary[t[k]] != isBoundary[t[(k + 1) % 3]]) folded.insert(std::minmax(t[k], t[(k + 1) % 3]));
+        const std::vector<std::pair<int, int>> split = splitEdges(sphere, folded, vertexSegment);
+        if (split.empty()) return false;
+        for (const auto& [u, v] : split) start.push_back(slerp(start[u], start[v], 0.5));
+        stats.refined += static_cast<int>(split.size());
+        V = static_cast<int>(sphere.sphere.size());
+        isBoundary.resize(V, 0);
+        end.resize(V);
+      }
+    };
+    // The boundary along its paths in `steps` steps from the start, the free vertices by each
+    // step's field, composed. False when a step has no field (boundary vertices meet on their
+    // paths).
+    auto followPaths = [&](int steps) {
+      sphere.sphere = start;
+      std::vector<Vec3> from(boundary.size()), by(boundary.size()), to(boundary.size());
+      for (int i = 1; i <= steps; ++i) {
+        const double s = double(i) / steps;
+        for (std::size_t k = 0; k < boundary.size(); ++k) {
+          const int v = boundary[k];
+          from[k] = sphere.sphere[v];
+          to[k] = s >= 1 ? targets[k] : boundaryPath ? boundaryPath(k, s) : slerp(start[v], targets[k], s);
+          by[k] = tangentStepTo(from[k], to[k]);
+        }
+        const RbfDisplacement stepField(from, by, options.rbf);
+        if (!stepField.fitted()) return false;
+        for (int v = 0; v < V; ++v)
+          if (!isBoundary[v]) sphere.sphere[v] = stepField.displace(sphere.sphere[v]);
+        for (std::size_t k = 0; k < boundary.size(); ++k) sphere.sphere[boundary[k]] = to[k];
+      }
+      stats.rbfMaxDisplacement = spanOf(sphere.sphere);
+      stats.steps = steps;
+      return true;
+    };
+    // The field in one step (near targets) or composed along the paths. (Untangling after each
+    // of 16 steps along the paths as well was measured on the test pairs' failing spheres: it
+    // got none of them through, at minutes each.)
+    bool done = near || followPaths(options.untangleSteps);
+    stats.foldedByField = countInverted(sphere);
+    done = done && untangled();
+    if (done) {
+      std::vector<SegmentSphere::VertexRole> roles = sphere.vertexRole;
+      for (int v = 0; v < V; ++v)
+        if (isBoundary[v]) sphere.vertexRole[v] = SegmentSphere::VertexRole::ParentBoundary;
+      relaxDistortion(sphere, ProgressiveMesh(V, sphere.triangles), options.relax);
+      sphere.vertexRole = roles;
+      stats.inverted = countInverted(sphere);
+      if (!isBijective(sphere)) throw InvariantError(what + ": not bijective after the exact alignment");
+      return stats;
+    }
+    sphere.sphere = start;  // the flow below, from the start
   }
 
   // Fold prevention: the boundary along the same paths in steps, the free vertices by the field of

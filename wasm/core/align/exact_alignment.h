@@ -5,22 +5,26 @@
 //
 // The field is smooth but it is not a homeomorphism by construction: near a boundary that moves
 // far against its neighbours it overshoots, and a triangle can fold. The method says nothing
-// about that; we prevent it rather than report it. When the field's result is not bijective, the
-// free vertices are first relaxed (distortion_relax.h, which never leaves the kernel) with the
-// boundary held, and the boundary then moves along its paths (great arcs, or the caller's family
-// of loops) as a flow:
+// about that; we prevent it rather than report it:
+//  1. first, every edge between two boundary vertices that is not a loop edge is split
+//     (edge_refinement.h), so that every triangle has a free corner;
+//  2. the field's map (far targets: the fields of untangleSteps steps along the paths, composed)
+//     is untangled with the boundary held at its targets (winslow_untangle.h, the rest shape
+//     being the sphere before the move); where a few triangles stay folded next to the boundary,
+//     their edges to it are split and it is untangled again;
+//  3. if that fails, the flow that keeps the sphere bijective at every step, along the paths
+//     (great arcs, or the caller's family of loops):
 //  - a step fits the field anew to that step's boundary moves from where the boundary is and
 //    moves the free vertices by it; the free corners of any triangle that still folds go to the
-//    deepest point of their kernels (untangling a needle of the embedding that the smooth field
-//    cannot); the step is halved until every triangle is strictly counter-clockwise, and
-//    followed by a few relaxation sweeps;
+//    deepest point of their kernels; the step is halved until every triangle is strictly
+//    counter-clockwise, and followed by a few relaxation sweeps;
 //  - below localStep, the boundary vertices advance one by one instead, each as far along its
-//    path as its own ring stays counter-clockwise (a move inside the kernel keeps the embedding
-//    bijective), the relaxation making room after each round; the field is then tried again;
-//  - when no boundary vertex can move, long edges that the flow stretched are split
-//    (edge_refinement.h; their new vertices are free) and the flow goes on.
-// The boundary ends exactly at its targets, or the function throws InvariantError naming the
-// sphere: when nothing can move (target loops that cross one another), or after maxSteps tries.
+//    path as its own ring stays counter-clockwise, the relaxation making room after each round;
+//  - when no boundary vertex can move, long edges that the flow stretched are split and the flow
+//    goes on.
+// Whatever succeeds is relaxed (distortion_relax.h, the boundary held). The boundary ends exactly
+// at its targets, or the function throws InvariantError naming the sphere: when nothing can move
+// (target loops that cross one another), or after maxSteps tries of the flow.
 //
 // Invariant (checked): every triangle strictly counter-clockwise by the exact predicate at the end
 // (and after every accepted step).
@@ -32,6 +36,7 @@
 
 #include "align/rbf_displacement.h"
 #include "sphere/distortion_relax.h"
+#include "sphere/winslow_untangle.h"
 #include "sphere/sphere_param.h"
 
 namespace sm {
@@ -48,6 +53,14 @@ struct ExactAlignmentOptions {
   double refineArc = 0.2;
   int maxRefinements = 8;
   int maxSteps = 600;     // >= 1: tried steps (accepted or halved) before giving up
+  /// Before the flow: the field's map with its folds untangled (winslow_untangle.h), the boundary
+  /// held at its targets; far targets are reached by untangleSteps fields along the paths.
+  bool untangle = true;
+  int untangleSteps = 8;  // >= 1
+  /// When at most this share of the triangles stays folded, their edges to the boundary are split
+  /// and the untangling runs again (up to maxRefinements times).
+  double refineFolded = 0.02;
+  WinslowUntangleOptions winslow;
   /// Throws InputError naming the first option out of range.
   void validate() const;
 };
@@ -59,6 +72,8 @@ struct ExactAlignmentStats {
   int steps = 1;                  // 1: the field alone kept the sphere bijective
   int inverted = 0;               // after (0 unless it threw)
   int refined = 0;                // edges split during the flow (the sphere grew by as many vertices)
+  int foldedByField = 0;          // triangles the field's map folded (0: not needed)
+  int untangleIterations = 0;     // of the Winslow untangling
 };
 
 /// Moves boundary[k] of `sphere` to targets[k] (unit vectors, not antipodal to where they are)

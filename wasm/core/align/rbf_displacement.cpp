@@ -51,11 +51,17 @@ RbfDisplacement::RbfDisplacement(std::span<const Vec3> centres, std::span<const 
   const int m = static_cast<int>(centres_.size());
 
   // Nearest-neighbour arcs: the check for coincident centres and the automatic ρ.
+  // Coincident centres leave the field unfitted: the saddle system is singular.
   std::vector<double> nearest(m, INFINITY);
   for (int j = 0; j < m; ++j)
     for (int k = j + 1; k < m; ++k) {
       const double arc = arcLength(centres_[j], centres_[k]);
-      requireInput(arc > 1e-9, where, "centres " + std::to_string(j) + " and " + std::to_string(k) + " coincide");
+      if (!(arc > 1e-9)) {  // evaluates to 0 everywhere
+        centres_.clear();
+        directions_.resize(3, 0);
+        poly_ = Eigen::Matrix<double, Eigen::Dynamic, 3>::Zero(1, 3);
+        return;
+      }
       nearest[j] = std::min(nearest[j], arc);
       nearest[k] = std::min(nearest[k], arc);
     }

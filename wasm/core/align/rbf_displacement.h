@@ -68,8 +68,9 @@ Vec3 tangentStepTo(const Vec3& v, const Vec3& q);
 /// Eq. 6.6 fitted once to (centre, displacement) pairs and evaluated at any unit vector.
 class RbfDisplacement {
  public:
-  /// centres: m >= 1 unit vectors, pairwise more than 1e-9 rad apart; displacements: m vectors
-  /// (any, tangent ones if they come from tangentStepTo). InputError otherwise. Cost: O(m²) to
+  /// centres: m >= 1 unit vectors; displacements: m vectors (any, tangent ones if they come from
+  /// tangentStepTo). InputError otherwise. Two centres within 1e-9 rad make the system singular:
+  /// the field is then not fitted (a flow whose boundary vertices meet). Cost: O(m²) to
   /// build Φ, O(m³) to factor it (full-pivot LU and two refinement steps: 20 to 90 ms for
   /// m = 300 on our shared test machine).
   RbfDisplacement(std::span<const Vec3> centres, std::span<const Vec3> displacements, const RbfOptions& options = {});
