@@ -424,8 +424,9 @@ TEST(AlignCharacters, BuiltinQuadrupedAndHexapodByTheirFullPairingFile) {
 
 namespace {
 
-// The hand-made pairings of tests/pairs on the corpus (issue 5, item 7): item 4's invariants
-// after merging and after alignment. Left out because they do not align yet (the issue notes say
+// The hand-made pairings of tests/pairs (issue 5, item 7; the corpus's characters are skipped
+// without it): item 4's invariants after merging and after alignment. Quadruped–hexapod's
+// hierarchical run is BuiltinQuadrupedAndHexapodByTheirFullPairingFile above. Left out because they do not align yet (the issue notes say
 // where they stop): fox–husky, deer–husky and fox–cesium_man in both modes, and the piece-wise
 // mode of horse–deer, alpaca–horse and quadruped–fox.
 struct PairingCase {
@@ -459,7 +460,7 @@ TEST_P(AlignPairingFile, KeepsTheInvariants) {
 INSTANTIATE_TEST_SUITE_P(Corpus, AlignPairingFile,
                          ::testing::Values(PairingCase{"horse-deer", false}, PairingCase{"alpaca-horse", false},
                                            PairingCase{"cesium_man-biped", false}, PairingCase{"quadruped-fox", false},
-                                           PairingCase{"cesium_man-biped", true}),
+                                           PairingCase{"cesium_man-biped", true}, PairingCase{"quadruped-hexapod", true}),
                          [](const ::testing::TestParamInfo<PairingCase>& info) {
                            std::string n = info.param.name;
                            std::replace(n.begin(), n.end(), '-', '_');

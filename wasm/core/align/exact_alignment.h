@@ -71,7 +71,7 @@ struct ExactAlignmentStats {
   double rbfResidual = 0;         // max |f(c_k) − d_k| of the fit
   int steps = 1;                  // 1: the field alone kept the sphere bijective
   int inverted = 0;               // after (0 unless it threw)
-  int refined = 0;                // edges split during the flow (the sphere grew by as many vertices)
+  int refined = 0;                // edges split (the sphere grew by as many vertices)
   int foldedByField = 0;          // triangles the field's map folded (0: not needed)
   int untangleIterations = 0;     // of the Winslow untangling
 };
