@@ -70,7 +70,7 @@ int refineLongEdges(SegmentSphere& sphere, double maxArc, std::vector<int>* vert
     // triangles' angles stay bounded below.
     const int T = static_cast<int>(sphere.triangles.size());
     std::vector<std::pair<int, int>> longestOf(T, {-1, -1});
-    std::map<std::pair<int, int>, std::array<int, 2>> edges;
+    const auto edges = edgeTriangles(sphere);
     // Longest by (length, edge): the same total order seen from both triangles of an edge, so
     // that equal lengths (a regular mesh) do not leave every edge waiting for its neighbour.
     auto length = [&](const std::pair<int, int>& e) { return arcLength(sphere.sphere[e.first], sphere.sphere[e.second]); };
@@ -79,8 +79,6 @@ int refineLongEdges(SegmentSphere& sphere, double maxArc, std::vector<int>* vert
       for (int k = 0; k < 3; ++k) {
         const int u = sphere.triangles[t][k], v = sphere.triangles[t][(k + 1) % 3];
         const std::pair<int, int> key = std::minmax(u, v);
-        auto& e = edges.try_emplace(key, std::array<int, 2>{-1, -1}).first->second;
-        e[u < v ? 0 : 1] = t;
         if (splittable(u, v)) best = std::max(best, {length(key), key});
       }
       longestOf[t] = best.second;
@@ -108,10 +106,6 @@ int refineLongEdges(SegmentSphere& sphere, double maxArc, std::vector<int>* vert
   }
   return splits;
 }
-
-}  // namespace sm
-
-namespace sm {
 
 std::vector<std::pair<int, int>> splitEdges(SegmentSphere& sphere, const std::set<std::pair<int, int>>& which,
                                             std::vector<int>* vertexSegment) {

@@ -45,7 +45,6 @@ ExactAlignmentStats alignExactly(SegmentSphere& sphere, std::span<const int> bou
     throw InputError(what + ": exact alignment needs one target per boundary vertex");
   if (!isBijective(sphere)) throw InvariantError(what + ": not bijective before the exact alignment");
   std::vector<uint8_t> isBoundary(V, 0);
-  std::vector<Vec3> centres, moves;
   bool near = true;
   for (std::size_t k = 0; k < boundary.size(); ++k) {
     const int v = boundary[k];
@@ -53,10 +52,8 @@ ExactAlignmentStats alignExactly(SegmentSphere& sphere, std::span<const int> bou
     if (!(targets[k].norm() > 0.5) || targets[k].dot(sphere.sphere[v]) <= -1 + 1e-12)
       throw InputError(what + ": a boundary target is not a unit vector or is antipodal to its vertex");
     isBoundary[v] = 1;
-    centres.push_back(sphere.sphere[v]);
     // The field in one step needs every target within a quarter turn (tangentStepTo is gnomonic).
     near = near && sphere.sphere[v].dot(targets[k]) > 0.1;
-    moves.push_back(near ? tangentStepTo(sphere.sphere[v], targets[k]) : Vec3::Zero());
   }
   ExactAlignmentStats stats;
   if (options.untangle) {
@@ -66,8 +63,32 @@ ExactAlignmentStats alignExactly(SegmentSphere& sphere, std::span<const int> bou
     V = static_cast<int>(sphere.sphere.size());
     isBoundary.resize(V, 0);
   }
+  const std::size_t B = boundary.size();
   std::vector<Vec3> start = sphere.sphere;
   std::vector<Vec3> end(V);
+  for (std::size_t k = 0; k < B; ++k) end[boundary[k]] = targets[k];
+  std::vector<int> indexOf(V, -1);
+  for (std::size_t k = 0; k < B; ++k) indexOf[boundary[k]] = static_cast<int>(k);
+  auto path = [&](int v, double s) {  // boundary vertices only
+    if (s >= 1) return end[v];
+    return boundaryPath ? boundaryPath(static_cast<std::size_t>(indexOf[v]), s) : slerp(start[v], end[v], s);
+  };
+  // One step of the field: the boundary from where it is in `from` to `to` (a point per boundary
+  // vertex), every other vertex by the RBF field of those moves (which, unfitted when two
+  // boundary vertices meet, leaves them where they are). `out` may be `from`.
+  auto fieldStep = [&](const std::vector<Vec3>& from, const std::vector<Vec3>& to, std::vector<Vec3>& out) {
+    std::vector<Vec3> centres(B), moves(B);
+    for (std::size_t k = 0; k < B; ++k) {
+      centres[k] = from[boundary[k]];
+      moves[k] = tangentStepTo(centres[k], to[k]);
+    }
+    RbfDisplacement field(centres, moves, options.rbf);
+    out.resize(V);
+    for (int v = 0; v < V; ++v)
+      if (!isBoundary[v]) out[v] = field.displace(from[v]);
+    for (std::size_t k = 0; k < B; ++k) out[boundary[k]] = to[k];
+    return field;
+  };
   auto spanOf = [&](const std::vector<Vec3>& to) {
     double m = 0;
     for (int v = 0; v < V; ++v)
@@ -75,17 +96,12 @@ ExactAlignmentStats alignExactly(SegmentSphere& sphere, std::span<const int> bou
     return m;
   };
   if (near) {
-    const RbfDisplacement field(centres, moves, options.rbf);
+    const RbfDisplacement field = fieldStep(start, std::vector<Vec3>(targets.begin(), targets.end()), end);
     if (!field.fitted()) throw InvariantError(what + ": the RBF system of the exact alignment is singular");
     stats.rbfResidual = field.residual();
-    for (int v = 0; v < V; ++v)
-      if (!isBoundary[v]) end[v] = field.displace(start[v]);
-    for (std::size_t k = 0; k < boundary.size(); ++k) end[boundary[k]] = targets[k];
     stats.rbfMaxDisplacement = spanOf(end);
     sphere.sphere = end;
     if (isBijective(sphere)) return stats;
-  } else {
-    for (std::size_t k = 0; k < boundary.size(); ++k) end[boundary[k]] = targets[k];
   }
   if (options.untangle) {
     // Fold prevention, first: the field's map with its folds removed by Winslow untangling, the
@@ -119,20 +135,11 @@ ExactAlignmentStats alignExactly(SegmentSphere& sphere, std::span<const int> bou
     // paths).
     auto followPaths = [&](int steps) {
       sphere.sphere = start;
-      std::vector<Vec3> from(boundary.size()), by(boundary.size()), to(boundary.size());
+      std::vector<Vec3> to(B), next;
       for (int i = 1; i <= steps; ++i) {
-        const double s = double(i) / steps;
-        for (std::size_t k = 0; k < boundary.size(); ++k) {
-          const int v = boundary[k];
-          from[k] = sphere.sphere[v];
-          to[k] = s >= 1 ? targets[k] : boundaryPath ? boundaryPath(k, s) : slerp(start[v], targets[k], s);
-          by[k] = tangentStepTo(from[k], to[k]);
-        }
-        const RbfDisplacement stepField(from, by, options.rbf);
-        if (!stepField.fitted()) return false;
-        for (int v = 0; v < V; ++v)
-          if (!isBoundary[v]) sphere.sphere[v] = stepField.displace(sphere.sphere[v]);
-        for (std::size_t k = 0; k < boundary.size(); ++k) sphere.sphere[boundary[k]] = to[k];
+        for (std::size_t k = 0; k < B; ++k) to[k] = path(boundary[k], double(i) / steps);
+        if (!fieldStep(sphere.sphere, to, next).fitted()) return false;
+        sphere.sphere = next;
       }
       stats.rbfMaxDisplacement = spanOf(sphere.sphere);
       stats.steps = steps;
@@ -173,16 +180,10 @@ ExactAlignmentStats alignExactly(SegmentSphere& sphere, std::span<const int> bou
   prepare.maxSweeps = std::max(prepare.maxSweeps, 50);
   relaxDistortion(sphere, mesh, prepare);
   const std::vector<Vec3> relaxed = sphere.sphere;
-  std::vector<int> indexOf(V, -1);
-  for (std::size_t k = 0; k < boundary.size(); ++k) indexOf[boundary[k]] = static_cast<int>(k);
-  auto path = [&](int v, double s) {  // boundary vertices only
-    if (s >= 1) return end[v];
-    return boundaryPath ? boundaryPath(static_cast<std::size_t>(indexOf[v]), s) : slerp(start[v], end[v], s);
-  };
   // Each boundary vertex's share of its path so far: the field moves them together; where it
   // cannot, they advance one by one, each as far as its own ring stays counter-clockwise (a move
   // inside a vertex's kernel keeps a bijective embedding bijective), and the relaxation makes room.
-  const std::size_t B = boundary.size();
+  indexOf.resize(V, -1);  // the vertices the untangling's refinement added are free
   std::vector<double> at(B, 0.0);
   auto least = [&] { return *std::min_element(at.begin(), at.end()); };
   auto ringKept = [&](int v) {
@@ -207,14 +208,9 @@ ExactAlignmentStats alignExactly(SegmentSphere& sphere, std::span<const int> bou
       // The field of this step's boundary moves, from where the boundary is now (a flow: each
       // step's map is close to the identity, so the free vertices follow their boundary).
       const double next = std::min(1.0, done + step);
-      std::vector<Vec3> from, by;
-      for (std::size_t k = 0; k < B; ++k) {
-        const int v = boundary[k];
-        from.push_back(current[v]);
-        by.push_back(tangentStepTo(current[v], path(v, std::max(at[k], next))));
-      }
-      const RbfDisplacement stepField(from, by, options.rbf);
-      for (int v = 0; v < V; ++v) trial[v] = isBoundary[v] ? path(v, std::max(at[indexOf[v]], next)) : stepField.displace(current[v]);
+      std::vector<Vec3> to(B);
+      for (std::size_t k = 0; k < B; ++k) to[k] = path(boundary[k], std::max(at[k], next));
+      fieldStep(current, to, trial);
       sphere.sphere = trial;
       if (isBijective(sphere) || untangle(sphere, isBoundary)) {
         for (double& s : at) s = std::max(s, next);
