@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -19,10 +20,17 @@ struct CliRun {
   std::string out, err;
 };
 
-CliRun run(const std::string& args) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "spheremorph-cli-test";
+// One directory per test process: ctest runs the tests of this file in parallel processes, which
+// must not write one another's stderr.txt or tiny.gltf.
+std::filesystem::path testDir() {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("spheremorph-cli-test-" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
-  const std::string errFile = (dir / "stderr.txt").string();
+  return dir;
+}
+
+CliRun run(const std::string& args) {
+  const std::string errFile = (testDir() / "stderr.txt").string();
   const std::string cmd = "timeout 120 " + std::string(SM_CLI) + " " + args + " 2>" + errFile;
   CliRun r;
   FILE* p = popen(cmd.c_str(), "r");
@@ -35,11 +43,7 @@ CliRun run(const std::string& args) {
   return r;
 }
 
-std::string tempPath(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "spheremorph-cli-test";
-  std::filesystem::create_directories(dir);
-  return (dir / name).string();
-}
+std::string tempPath(const std::string& name) { return (testDir() / name).string(); }
 
 void writeFile(const std::string& path, const std::string& bytes) {
   std::ofstream(path, std::ios::binary) << bytes;
