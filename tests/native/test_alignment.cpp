@@ -12,6 +12,7 @@
 #include "align/boundary_gap.h"
 #include "align/boundary_merge.h"
 #include "align/edge_refinement.h"
+#include "align/loop_separation.h"
 #include "align/exact_alignment.h"
 #include "align/hierarchical_alignment.h"
 #include "align/shield_layout.h"
@@ -188,6 +189,74 @@ TEST(BoundaryGap, DistancesToTheOtherPolylineAndTheCyclicOrder) {
   EXPECT_GT(g.gap, 0.009);
   EXPECT_LT(g.gap, 0.01 + 1e-12);
   EXPECT_TRUE(g.sameOrder);
+}
+
+// The small circle of radius r about c, n points, counter-clockwise about c.
+std::vector<sm::Vec3> smallCircle(const sm::Vec3& c, double r, int n) {
+  const sm::Vec3 u = c.unitOrthogonal(), v = c.cross(u);
+  std::vector<sm::Vec3> out;
+  for (int i = 0; i < n; ++i)
+    out.push_back(std::cos(r) * c + std::sin(r) * (std::cos(2 * kPi * i / n) * u + std::sin(2 * kPi * i / n) * v));
+  return out;
+}
+
+TEST(LoopSeparation, CrossingsAndGapsOfLoopsOnTheSphere) {
+  const sm::Vec3 c0 = X, c1 = std::cos(0.5) * X + std::sin(0.5) * Y;  // 0.5 rad apart
+  // Two circles of radius 0.2, 0.1 apart: the polylines' gap is that within the spacing's
+  // effect (64 points: below 1e-3).
+  std::vector<std::vector<sm::Vec3>> loops{smallCircle(c0, 0.2, 64), smallCircle(c1, 0.2, 64)};
+  sm::LoopSeparation s = sm::loopSeparation(loops);
+  EXPECT_TRUE(s.separate());
+  EXPECT_EQ(s.crossings, 0);
+  EXPECT_NEAR(s.gap, 0.1, 1e-3);
+  // Radius 0.3: each crosses the other twice (the 0.1 rad overlap spans many edges).
+  loops = {smallCircle(c0, 0.3, 64), smallCircle(c1, 0.3, 64)};
+  s = sm::loopSeparation(loops);
+  EXPECT_FALSE(s.separate());
+  EXPECT_EQ(s.crossings, 2);
+  // One loop: no gap; a figure eight (a point swapped across the loop) crosses itself.
+  std::vector<sm::Vec3> eight = smallCircle(c0, 0.2, 8);
+  loops = {eight};
+  s = sm::loopSeparation(loops);
+  EXPECT_EQ(s.crossings, 0);
+  EXPECT_EQ(s.gap, 1e9);
+  std::swap(eight[2], eight[6]);
+  loops = {eight};
+  EXPECT_GT(sm::loopSeparation(loops).crossings, 0);
+  // Nested loops do not cross, and their gap is the difference of radii.
+  loops = {smallCircle(c0, 0.1, 64), smallCircle(c0, 0.3, 64)};
+  s = sm::loopSeparation(loops);
+  EXPECT_EQ(s.crossings, 0);
+  EXPECT_NEAR(s.gap, 0.2, 1e-3);
+  EXPECT_EQ(s.crossingsBetween(0, 1), 0);
+  EXPECT_NEAR(s.gapBetween(1, 0), 0.2, 1e-3);
+}
+
+TEST(LoopSeparation, ShrinksTheSmallerOfLoopsTooNearUntilApart) {
+  // shrinkAbout keeps the direction and scales the arc.
+  const sm::Vec3 far = std::cos(0.4) * X + std::sin(0.4) * Y;
+  const sm::Vec3 in = sm::shrinkAbout(X, far, 0.5);
+  EXPECT_NEAR(sm::arcLength(X, in), 0.2, 1e-12);
+  EXPECT_NEAR(in.z(), 0, 1e-15);
+  EXPECT_GT(in.y(), 0);
+  // Circles of radii 0.25 and 0.3, 0.5 apart, overlap by 0.05; for a gap of 0.05 the smaller must
+  // shrink to a radius of 0.15 (share 0.6): 0.9⁵ = 0.59 is the first share below.
+  const sm::Vec3 c0 = X, c1 = std::cos(0.5) * X + std::sin(0.5) * Y;
+  const std::vector<std::vector<sm::Vec3>> loops{smallCircle(c0, 0.25, 64), smallCircle(c1, 0.3, 64)};
+  const std::vector<sm::Vec3> centres{c0, c1};
+  const std::vector<uint8_t> both{1, 1}, second{0, 1}, neither{0, 0};
+  std::vector<double> share = sm::shrinkToSeparate(loops, centres, both, 0.05);
+  ASSERT_EQ(share.size(), 2u);
+  EXPECT_NEAR(share[0], std::pow(0.9, 5), 1e-12);
+  EXPECT_EQ(share[1], 1);
+  // Only the larger may shrink: to 0.2 (share 2/3), 0.9⁴ = 0.66 the first below.
+  share = sm::shrinkToSeparate(loops, centres, second, 0.05);
+  ASSERT_EQ(share.size(), 2u);
+  EXPECT_EQ(share[0], 1);
+  EXPECT_NEAR(share[1], std::pow(0.9, 4), 1e-12);
+  // Nothing may shrink, or not far enough: refused.
+  EXPECT_TRUE(sm::shrinkToSeparate(loops, centres, neither, 0.05).empty());
+  EXPECT_TRUE(sm::shrinkToSeparate(loops, centres, both, 0.05, {.step = 0.9, .floor = 0.7}).empty());
 }
 
 TEST(EdgeRefinement, SplitsEveryLongEdgeButTheLoopsAndStaysBijective) {
@@ -458,7 +527,7 @@ TEST_P(AlignPairingFile, KeepsTheInvariants) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Corpus, AlignPairingFile,
-                         ::testing::Values(PairingCase{"horse-deer", false}, PairingCase{"alpaca-horse", false},
+                         ::testing::Values(PairingCase{"horse-deer", false}, PairingCase{"alpaca-horse", false}, PairingCase{"deer-husky", false},
                                            PairingCase{"cesium_man-biped", false}, PairingCase{"quadruped-fox", false},
                                            PairingCase{"cesium_man-biped", true}, PairingCase{"quadruped-hexapod", true}),
                          [](const ::testing::TestParamInfo<PairingCase>& info) {

@@ -56,6 +56,7 @@ nlohmann::json alignmentToJson(const Alignment& alignment, const AlignOptions& o
                        {"rbf_max_displacement", std::max(ap.a.exact.rbfMaxDisplacement, ap.b.exact.rbfMaxDisplacement)},
                        {"boundary_gap", ap.boundaryGap},
                        {"children_weight", ap.parentWeight},
+                       {"shield_shrink", ap.shieldShrink},
                        {"boundary_order_kept", ap.boundaryOrderKept},
                        {"fold_prevention_steps", foldSteps(ap.a.exact) + foldSteps(ap.b.exact)},
                        {"merged_a", jointNames(ap.a.mergedJoints, a)},

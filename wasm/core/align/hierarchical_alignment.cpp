@@ -5,6 +5,8 @@
 #include <exception>
 #include <cmath>
 #include <string>
+#include <map>
+#include <span>
 #include <unordered_map>
 
 #include <Eigen/Geometry>
@@ -12,6 +14,7 @@
 #include "align/boundary_gap.h"
 #include "align/edge_refinement.h"
 #include "align/loop_correspondence.h"
+#include "align/loop_separation.h"
 #include "common/error.h"
 #include "sphere/sphere_check.h"
 #include "sphere/sphere_metrics.h"
@@ -118,18 +121,19 @@ class HalfwayLoop {
   }
   /// The target at weight w of the point at fraction f ∈ [0, 1) from common vertex k towards k + 1;
   /// k = −1: the centre of the polar blend (the shield's representative copy goes there, so that
-  /// the shield's fan stays counter-clockwise for every w).
-  Vec3 target(int k, double f, double w) const {
+  /// the shield's fan stays counter-clockwise for every w). A polar blend's radii are scaled by
+  /// `shrink` (in (0, 1]): the loop stays star-shaped about the centre, inside the blended one.
+  Vec3 target(int k, double f, double w, double shrink = 1) const {
     if (k < 0) return slerp(centreA_, centreB_, w);
     const std::size_t next = (k + 1) % a_.size();
     const Vec3 pa = slerp(a_[k], a_[next], f), pb = slerp(b_[k], b_[next], f);  // (k >= 0 here)
     if (!polar_) return slerp(pa, pb, w);
-    if (w == 0) return pa;
-    if (w == 1) return pb;
+    if (shrink == 1 && w == 0) return pa;
+    if (shrink == 1 && w == 1) return pb;
     const double ta = thetaA_[k] + wrap(angle(pa, centreA_, uA_, vA_) - thetaA_[k]);
     const double d = delta_[k] + wrap(angle(pb, centreB_, uB_, vB_) - ta - delta_[k]);
     const double phi = ta + w * d;
-    const double r = (1 - w) * arcLength(centreA_, pa) + w * arcLength(centreB_, pb);
+    const double r = shrink * ((1 - w) * arcLength(centreA_, pa) + w * arcLength(centreB_, pb));
     const Vec3 c = slerp(centreA_, centreB_, w);
     const Mat3 toC = Eigen::Quaterniond::FromTwoVectors(centreA_, c).toRotationMatrix();
     return (std::cos(r) * c + std::sin(r) * (std::cos(phi) * (toC * uA_) + std::sin(phi) * (toC * vA_))).normalized();
@@ -157,6 +161,57 @@ struct TargetRef {
   bool parentLevel = false;  // a child's loop on this sphere: its weight is the sphere's choice
 };
 
+// One sphere's target loops as polylines (loop_separation.h): its children's at weight w, its own
+// parent loop at ½.
+class SphereTargetLoops {
+ public:
+  SphereTargetLoops(const std::vector<HalfwayLoop>& halfways, std::span<const TargetRef> refs) : halfways_(halfways) {
+    std::map<int, int> index;  // halfway loop → loops_
+    for (const TargetRef& r : refs) {
+      if (r.k < 0) continue;
+      const auto [it, fresh] = index.emplace(r.loop, static_cast<int>(loops_.size()));
+      if (fresh) loops_.push_back({r.loop, r.parentLevel, {}});
+      loops_[it->second].points.push_back({r.k, r.f});
+    }
+    for (Loop& l : loops_) std::sort(l.points.begin(), l.points.end());
+  }
+
+  std::vector<std::vector<Vec3>> polylines(double w) const {
+    std::vector<std::vector<Vec3>> out;
+    for (const Loop& l : loops_) {
+      out.emplace_back();
+      for (const auto& [k, f] : l.points) out.back().push_back(halfways_[l.halfway].target(k, f, l.parentLevel ? w : 0.5));
+    }
+    return out;
+  }
+
+  /// Per halfway loop, the share its radii shrink to (HalfwayLoop::target) for the loops at w to
+  /// be separate and minGap apart, the children's loops shrinking about their centres
+  /// (shrinkToSeparate); empty when they cannot.
+  std::vector<double> separatingShrink(double w, double minGap, const LoopShrinkOptions& options) const {
+    std::vector<Vec3> centres;
+    std::vector<uint8_t> shrinkable;
+    for (const Loop& l : loops_) {
+      centres.push_back(l.parentLevel ? halfways_[l.halfway].target(-1, 0, w) : Vec3::UnitZ());
+      shrinkable.push_back(l.parentLevel);
+    }
+    const std::vector<double> share = shrinkToSeparate(polylines(w), centres, shrinkable, minGap, options);
+    if (share.empty()) return {};
+    std::vector<double> out(halfways_.size(), 1.0);
+    for (std::size_t i = 0; i < loops_.size(); ++i) out[loops_[i].halfway] = share[i];
+    return out;
+  }
+
+ private:
+  struct Loop {
+    int halfway = -1;
+    bool parentLevel = false;
+    std::vector<std::pair<int, double>> points;  // (common vertex, fraction), in loop order
+  };
+  const std::vector<HalfwayLoop>& halfways_;
+  std::vector<Loop> loops_;
+};
+
 
 }  // namespace
 
@@ -168,6 +223,8 @@ void AlignOptions::validate() const {
   shieldLayout.validate();
   if (!(maxEdgeArc >= 0)) throw InputError("alignment option out of range: maxEdgeArc must be >= 0");
   if (weightTries < 1) throw InputError("alignment option out of range: weightTries must be >= 1");
+  if (!(loopShrinkFloor > 0 && loopShrinkFloor <= 1))
+    throw InputError("alignment option out of range: loopShrinkFloor must be in (0, 1]");
 }
 
 namespace {
@@ -308,6 +365,7 @@ Alignment alignOnce(const SphereParameterization& pa, const SphereParameterizati
   // Stage 4b: one common loop per boundary, inserted on both sides of it on both spheres, with
   // every common vertex's target half way between its two sides.
   std::vector<HalfwayLoop> halfways;
+  std::vector<int> parentHalfway(P, -1);  // per pair: its boundary's halfway loop on the parent sphere
   std::vector<std::vector<TargetRef>> targets(2 * P);  // [2 · pair + side]
   for (int p : order) {
     if (p == major.root) continue;
@@ -339,6 +397,7 @@ Alignment alignOnce(const SphereParameterization& pa, const SphereParameterizati
       }
     }
     const int halfway = static_cast<int>(halfways.size());  // this boundary's: + level
+    parentHalfway[p] = halfway + 1;
     halfways.emplace_back(side[0][0], side[0][1]);
     halfways.emplace_back(side[1][0], side[1][1], above[0]->sphere[shieldOf(*above[0], segmentOf(p, 0)).representative],
                           above[1]->sphere[shieldOf(*above[1], segmentOf(p, 1)).representative]);
@@ -423,6 +482,7 @@ Alignment alignOnce(const SphereParameterization& pa, const SphereParameterizati
       AlignedSphere& s = sideOf(ap, side);
       if (options.maxEdgeArc > 0) s.refined = refineLongEdges(s.aligned, options.maxEdgeArc, &s.vertexSegment);
     }
+    std::vector<double> shrink(halfways.size(), 1.0);  // the children's loops' (SphereTargetLoops)
     auto attempt = [&](int side, double w, SegmentSphere& sphere, std::vector<int>& vertexSegment,
                        ExactAlignmentStats& stats) {
       const std::vector<TargetRef>& refs = targets[2 * p + side];
@@ -430,11 +490,15 @@ Alignment alignOnce(const SphereParameterization& pa, const SphereParameterizati
       std::vector<int> vertex;
       std::vector<Vec3> target;
       auto weight = [&](const TargetRef& r) { return r.parentLevel ? w : 0.5; };
-      for (const TargetRef& r : refs) vertex.push_back(r.vertex), target.push_back(halfways[r.loop].target(r.k, r.f, weight(r)));
-      // The flow runs through the family of loops from this side's (w = 0 for A, 1 for B).
+      auto scale = [&](const TargetRef& r) { return r.parentLevel ? shrink[r.loop] : 1.0; };
+      for (const TargetRef& r : refs)
+        vertex.push_back(r.vertex), target.push_back(halfways[r.loop].target(r.k, r.f, weight(r), scale(r)));
+      // The flow runs through the family of loops from this side's (w = 0 for A, 1 for B), the
+      // shrink growing along it.
       const BoundaryPath path = [&](std::size_t i, double t) {
         const TargetRef& r = refs[i];
-        return halfways[r.loop].target(r.k, r.f, side == 0 ? t * weight(r) : 1 - t * (1 - weight(r)));
+        return halfways[r.loop].target(r.k, r.f, side == 0 ? t * weight(r) : 1 - t * (1 - weight(r)),
+                                       1 - t * (1 - scale(r)));
       };
       try {
         stats = alignExactly(sphere, vertex, target,
@@ -446,31 +510,79 @@ Alignment alignOnce(const SphereParameterization& pa, const SphereParameterizati
         return false;
       }
     };
-    double lo = 0, hi = 1, w = 0.5;
-    bool done = false;
-    std::string failure;
-    for (int tries = 0; tries < options.weightTries && !done; ++tries) {
-      SegmentSphere trial[2] = {ap.a.aligned, ap.b.aligned};
-      std::vector<int> trialSegment[2] = {ap.a.vertexSegment, ap.b.vertexSegment};
-      ExactAlignmentStats stats[2];
-      const bool okA = attempt(0, w, trial[0], trialSegment[0], stats[0]);
-      const bool okB = okA && attempt(1, w, trial[1], trialSegment[1], stats[1]);
-      if (okA && okB) {
-        ap.a.aligned = std::move(trial[0]), ap.b.aligned = std::move(trial[1]);
-        ap.a.vertexSegment = std::move(trialSegment[0]), ap.b.vertexSegment = std::move(trialSegment[1]);
-        ap.a.refined += stats[0].refined, ap.b.refined += stats[1].refined;
-        ap.a.exact = stats[0], ap.b.exact = stats[1];
-        ap.parentWeight = w;
-        done = true;
-      } else {
-        (okA ? lo : hi) = w;  // A failed: A must move less (smaller w); B failed: B must (larger)
-        w = 0.5 * (lo + hi);
+    // Only weights whose target loops can be reached at all are tried: the blend of two layouts
+    // of disjoint loops can cross itself (loop_separation.h), and then every attempt would fail,
+    // slowly. A weight is acceptable when its loops are simple, disjoint and at least half as far
+    // apart as on the nearer of the two sides' own spheres; it is snapped to the nearest
+    // acceptable one on a grid. When no weight gets both sides through so, a second pass lets the
+    // children's loops shrink about their shields' centres until they are acceptable (on the
+    // parent sphere a shield's loop may take any shape both sides agree on).
+    const SphereTargetLoops loops(halfways, targets[2 * p]);
+    const std::vector<double> unshrunk(halfways.size(), 1.0);
+    const double minGap = children[p].empty()
+                              ? 0
+                              : 0.5 * std::min(loopSeparation(loops.polylines(0)).gap, loopSeparation(loops.polylines(1)).gap);
+    constexpr int grid = 32;
+    bool done = false, blendable = false;
+    for (int pass = 0; pass < 2 && !done; ++pass) {
+      if (pass == 1 && (children[p].empty() || options.loopShrinkFloor >= 1)) break;
+      std::vector<std::vector<double>> shrinkAt(grid + 1);
+      std::vector<int> acceptable(grid + 1, -1);  // −1: not measured yet
+      auto snap = [&](double lo, double hi, double aim) {
+        if (children[p].empty()) return aim;
+        std::vector<int> nearest;
+        for (int j = 1; j < grid; ++j)
+          if (double(j) / grid > lo && double(j) / grid < hi) nearest.push_back(j);
+        std::stable_sort(nearest.begin(), nearest.end(),
+                         [&](int i, int j) { return std::abs(double(i) / grid - aim) < std::abs(double(j) / grid - aim); });
+        for (int j : nearest) {
+          const double g = double(j) / grid;
+          if (acceptable[j] < 0) {
+            if (pass == 0) {
+              const LoopSeparation s = loopSeparation(loops.polylines(g));
+              acceptable[j] = s.separate() && s.gap >= minGap;
+              shrinkAt[j] = unshrunk;
+            } else {
+              // (Weights that need no shrink are the first pass's.)
+              shrinkAt[j] = loops.separatingShrink(g, minGap, {.step = 0.9, .floor = options.loopShrinkFloor});
+              acceptable[j] = shrinkAt[j] != unshrunk && !shrinkAt[j].empty();
+            }
+          }
+          if (acceptable[j]) {
+            shrink = shrinkAt[j];
+            return g;
+          }
+        }
+        return -1.0;  // none
+      };
+      double lo = 0, hi = 1, w = snap(lo, hi, 0.5);
+      blendable = blendable || w >= 0;
+      for (int tries = 0; tries < options.weightTries && !done && w >= 0; ++tries) {
+        SegmentSphere trial[2] = {ap.a.aligned, ap.b.aligned};
+        std::vector<int> trialSegment[2] = {ap.a.vertexSegment, ap.b.vertexSegment};
+        ExactAlignmentStats stats[2];
+        const bool okA = attempt(0, w, trial[0], trialSegment[0], stats[0]);
+        const bool okB = okA && attempt(1, w, trial[1], trialSegment[1], stats[1]);
+        if (okA && okB) {
+          ap.a.aligned = std::move(trial[0]), ap.b.aligned = std::move(trial[1]);
+          ap.a.vertexSegment = std::move(trialSegment[0]), ap.b.vertexSegment = std::move(trialSegment[1]);
+          ap.a.refined += stats[0].refined, ap.b.refined += stats[1].refined;
+          ap.a.exact = stats[0], ap.b.exact = stats[1];
+          ap.parentWeight = w;
+          for (int c : children[p]) out.pairs[c].shieldShrink = shrink[parentHalfway[c]];
+          done = true;
+        } else {
+          (okA ? lo : hi) = w;  // A failed: A must move less (smaller w); B failed: B must (larger)
+          w = snap(lo, hi, 0.5 * (lo + hi));
+        }
       }
     }
     if (!done)
       throw InvariantError("aligning the spheres of " + std::string("segments ") + std::to_string(segmentOf(p, 0)) + " (A) and " +
-                           std::to_string(segmentOf(p, 1)) + " (B): no weight between the two sides lets both reach "
-                           "their children's loops without a fold (the two embeddings place those loops too differently)");
+                           std::to_string(segmentOf(p, 1)) + " (B): " +
+                           (blendable ? "no weight between the two sides lets both reach their children's loops without a fold"
+                                      : "every blend between the two sides of their children's loops makes loops cross") +
+                           " (the two embeddings place those loops too differently)");
     for (int side = 0; side < 2; ++side) {
       AlignedSphere& s = sideOf(ap, side);
       s.aligned.figures = SphereFigures{};

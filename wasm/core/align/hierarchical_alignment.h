@@ -68,6 +68,10 @@ struct AlignOptions {
   double maxEdgeArc = 0.2;
   /// Weights tried per sphere for its children's loops (half way first, then bisection), >= 1.
   int weightTries = 3;
+  /// When no weight's target loops get both sides through, the children's loops on the parent
+  /// sphere may shrink about their shields' centres, each to no less than this share of its
+  /// blended radii, in (0, 1] (1: never).
+  double loopShrinkFloor = 0.3;
   /// Lay the shields out before the exact alignment (shield_layout.h): each side's to its
   /// geometric directions before the rigid alignment, both half way after it — when the
   /// alignment without it fails (Alignment::layout says which went through).
@@ -103,6 +107,9 @@ struct AlignedPair {
   bool boneAxisDetermined = false;
   /// Where its children's loops went on this pair's spheres: 0 at A's, 1 at B's (½: half way).
   double parentWeight = 0.5;
+  /// Its parent boundary's loop on the parent's spheres: the share of the blended loop's radii it
+  /// was shrunk to (1: not; AlignOptions::loopShrinkFloor).
+  double shieldShrink = 1;
   double boundaryGap = 0;        // rad, over this pair's parent boundary on both spheres
   bool boundaryOrderKept = true;
 };
