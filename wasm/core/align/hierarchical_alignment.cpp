@@ -229,9 +229,9 @@ void AlignOptions::validate() const {
 
 namespace {
 
-Alignment alignOnce(const SphereParameterization& pa, const SphereParameterization& pb, const MajorPairs& major,
+// Stage 3 on both sides: the alignment with every pair's `merged` set, nothing aligned yet.
+Alignment mergeBoth(const SphereParameterization& pa, const SphereParameterization& pb, const MajorPairs& major,
                     const AlignOptions& options, const ProgressFn& progress) {
-  const auto started = std::chrono::steady_clock::now();
   if (pa.mode != SphereParameterization::Mode::Hierarchical || pb.mode != SphereParameterization::Mode::Hierarchical)
     throw InputError("alignment needs hierarchical parameterizations (one sphere per segment), not single spheres");
   const SphereParameterization* param[2] = {&pa, &pb};
@@ -244,11 +244,8 @@ Alignment alignOnce(const SphereParameterization& pa, const SphereParameterizati
 
   Alignment out;
   out.piecewise = options.piecewise;
-  out.layout = options.layout;
   out.major = major;
   out.pairs.resize(P);
-
-  // Stage 3: merging, both sides.
   for (int side = 0; side < 2; ++side) {
     const SphereParameterization& p = *param[side];
     std::vector<uint8_t> isMajor(p.spheres.size(), 0);
@@ -273,7 +270,14 @@ Alignment alignOnce(const SphereParameterization& pa, const SphereParameterizati
     }
     report(progress, "merge " + sideName(side), 1);
   }
+  return out;
+}
 
+// Stage 4 on the merged spheres of `out` (mergeBoth's).
+void alignMerged(Alignment& out, const AlignOptions& options, const ProgressFn& progress) {
+  const MajorPairs& major = out.major;
+  const int P = static_cast<int>(major.pairs.size());
+  out.layout = options.layout;
   std::vector<std::vector<int>> children;
   const std::vector<int> order = topDown(major, children);
   auto segmentOf = [&](int pair, int side) { return side == 0 ? major.pairs[pair].segmentA : major.pairs[pair].segmentB; };
@@ -608,8 +612,6 @@ Alignment alignOnce(const SphereParameterization& pa, const SphereParameterizati
     out.boundaryGapMax = std::max(out.boundaryGapMax, ap.boundaryGap);
     out.boundaryOrderKept = out.boundaryOrderKept && ap.boundaryOrderKept;
   }
-  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  return out;
 }
 
 }  // namespace
@@ -617,23 +619,32 @@ Alignment alignOnce(const SphereParameterization& pa, const SphereParameterizati
 Alignment alignCharacters(const SphereParameterization& pa, const SphereParameterization& pb, const MajorPairs& major,
                           const AlignOptions& options, const ProgressFn& progress) {
   options.validate();
-  AlignOptions plain = options;
-  plain.layout = false;
-  if (!options.layout) return alignOnce(pa, pb, major, plain, progress);
+  const auto started = std::chrono::steady_clock::now();
+  const Alignment merged = mergeBoth(pa, pb, major, options, progress);
+  auto align = [&](bool layout) {
+    AlignOptions o = options;
+    o.layout = layout;
+    Alignment out = merged;
+    alignMerged(out, o, progress);
+    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    return out;
+  };
+  if (!options.layout) return align(false);
   // The spheres as stage 2 left them first (the quicker, when it goes through), and with the
   // layout when that fails: stage 2 is chaotic (issue 4); the built-in quadruped↔hexapod's full
   // pairing needs the layout, while the built-in biped↔quadruped by roots and heads goes through
   // without it and, in the browser's build, not with it. The first failure is the one reported.
+  // Both start from one merge.
   std::exception_ptr first;
   try {
-    return alignOnce(pa, pb, major, plain, progress);
+    return align(false);
   } catch (const InvariantError&) {
     first = std::current_exception();
   } catch (const InputError&) {  // (a degenerate RBF system: boundary vertices a hair apart)
     first = std::current_exception();
   }
   try {
-    return alignOnce(pa, pb, major, options, progress);
+    return align(true);
   } catch (const std::exception&) {
     std::rethrow_exception(first);
   }
