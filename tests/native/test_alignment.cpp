@@ -19,6 +19,7 @@
 #include "builtin/builtin.h"
 #include "common/error.h"
 #include "pairing/major_pairs.h"
+#include "pairing/suggest_pairs.h"
 #include "segment/segment.h"
 #include "sphere/parameterize.h"
 #include "sphere/progressive_mesh.h"
@@ -501,9 +502,12 @@ namespace {
 struct PairingCase {
   const char* name;
   bool piecewise;
+  bool suggested = false;  // suggest-pairs' pairing (fitted to the segment trees, as the CLI's) instead of the file's
 };
 
-void PrintTo(const PairingCase& c, std::ostream* os) { *os << c.name << (c.piecewise ? " piece-wise" : ""); }
+void PrintTo(const PairingCase& c, std::ostream* os) {
+  *os << c.name << (c.piecewise ? " piece-wise" : "") << (c.suggested ? " suggested" : "");
+}
 
 class AlignPairingFile : public ::testing::TestWithParam<PairingCase> {};
 
@@ -513,9 +517,14 @@ TEST_P(AlignPairingFile, KeepsTheInvariants) {
   const std::optional<sm::Character> a = smtest::characterByStem(stemA), b = smtest::characterByStem(stemB);
   SM_REQUIRE_CORPUS(std::string(a && b ? "present" : ""));
   const sm::Segmentation segA = sm::segmentCharacter(*a), segB = sm::segmentCharacter(*b);
-  std::ifstream in(std::string(SM_PAIRS_DIR) + "/" + name + ".json");
-  ASSERT_TRUE(in);
-  const sm::Pairing pairing = sm::pairingFromJson(nlohmann::json::parse(in), a->skeleton, b->skeleton);
+  sm::Pairing pairing;
+  if (GetParam().suggested) {
+    pairing = sm::fitPairingToSegments(sm::suggestPairs(*a, *b), *a, segA, *b, segB);
+  } else {
+    std::ifstream in(std::string(SM_PAIRS_DIR) + "/" + name + ".json");
+    ASSERT_TRUE(in);
+    pairing = sm::pairingFromJson(nlohmann::json::parse(in), a->skeleton, b->skeleton);
+  }
   const sm::MajorPairs major = sm::validateMajorPairs(pairing, *a, segA, *b, segB);
   sm::AlignOptions options;
   options.piecewise = GetParam().piecewise;
@@ -529,11 +538,17 @@ TEST_P(AlignPairingFile, KeepsTheInvariants) {
 INSTANTIATE_TEST_SUITE_P(Corpus, AlignPairingFile,
                          ::testing::Values(PairingCase{"horse-deer", false}, PairingCase{"alpaca-horse", false}, PairingCase{"deer-husky", false},
                                            PairingCase{"cesium_man-biped", false}, PairingCase{"quadruped-fox", false},
-                                           PairingCase{"cesium_man-biped", true}, PairingCase{"quadruped-hexapod", true}),
+                                           PairingCase{"cesium_man-biped", true}, PairingCase{"quadruped-hexapod", true},
+                                           // suggest-pairs' pairings (fox-cesium_man's root does not align yet)
+                                           PairingCase{"fox-husky", false, true}, PairingCase{"horse-deer", false, true},
+                                           PairingCase{"alpaca-horse", false, true}, PairingCase{"deer-husky", false, true},
+                                           PairingCase{"cesium_man-biped", false, true},
+                                           PairingCase{"quadruped-fox", false, true},
+                                           PairingCase{"quadruped-hexapod", false, true}),
                          [](const ::testing::TestParamInfo<PairingCase>& info) {
                            std::string n = info.param.name;
                            std::replace(n.begin(), n.end(), '-', '_');
-                           return n + (info.param.piecewise ? "_piecewise" : "");
+                           return n + (info.param.piecewise ? "_piecewise" : "") + (info.param.suggested ? "_suggested" : "");
                          });
 
 }  // namespace
