@@ -78,11 +78,13 @@ std::vector<double> shrinkToSeparate(std::span<const std::vector<Vec3>> loops, s
   const int L = static_cast<int>(loops.size());
   std::vector<double> share(L, 1.0);
   std::vector<std::vector<Vec3>> now(loops.begin(), loops.end());
-  auto radius = [&](int i) {
-    double sum = 0;
-    for (const Vec3& p : now[i]) sum += arcLength(centres[i], p);
-    return sum / static_cast<double>(std::max<std::size_t>(1, now[i].size()));
-  };
+  // Mean arc of each shrinkable loop from its centre, as given; shrinkAbout scales it by the share.
+  std::vector<double> radius(L, 0.0);
+  for (int i = 0; i < L; ++i) {
+    if (!shrinkable[i]) continue;
+    for (const Vec3& p : loops[i]) radius[i] += arcLength(centres[i], p);
+    radius[i] /= static_cast<double>(std::max<std::size_t>(1, loops[i].size()));
+  }
   while (true) {
     const LoopSeparation s = loopSeparation(now);
     std::vector<uint8_t> chosen(L, 0);
@@ -93,7 +95,7 @@ std::vector<double> shrinkToSeparate(std::span<const std::vector<Vec3>> loops, s
         if (s.crossingsBetween(i, j) == 0 && s.gapBetween(i, j) >= minGap) continue;
         near = true;
         if (!shrinkable[i] && !shrinkable[j]) return {};
-        chosen[!shrinkable[j] || (shrinkable[i] && radius(i) <= radius(j)) ? i : j] = 1;
+        chosen[!shrinkable[j] || (shrinkable[i] && share[i] * radius[i] <= share[j] * radius[j]) ? i : j] = 1;
       }
     }
     if (!near) return share;

@@ -6,6 +6,7 @@
 // them. The loops are polylines of great arcs between consecutive points.
 #pragma once
 
+#include <cstdint>
 #include <span>
 #include <vector>
 
