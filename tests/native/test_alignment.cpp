@@ -20,11 +20,13 @@
 #include "common/error.h"
 #include "pairing/major_pairs.h"
 #include "pairing/suggest_pairs.h"
+#include "remesh/common_mesh.h"
 #include "segment/segment.h"
 #include "sphere/parameterize.h"
 #include "sphere/progressive_mesh.h"
 #include "sphere/sphere_check.h"
 #include "sphere/spherical_geometry.h"
+#include "remesh_checks.h"
 #include "test_support.h"
 
 namespace {
@@ -361,14 +363,11 @@ TEST(ExactAlignment, RefusesTargetsNoEmbeddingCanReach) {
 // (Of the full pairings of tests/pairs only quadruped↔hexapod aligns so far, below; see the issue
 // notes for the others.)
 TEST(AlignCharacters, BuiltinBipedAndQuadrupedMergeAndAlignWithCoincidentBoundaries) {
-  const sm::Character a = sm::builtinCharacter("biped").make();
-  const sm::Character b = sm::builtinCharacter("quadruped").make();
-  const sm::Segmentation segA = sm::segmentCharacter(a), segB = sm::segmentCharacter(b);
-  const sm::Pairing pairing = sm::pairingFromJson(
-      nlohmann::json::parse(R"({"pairs": [["Hips", "Hips"], ["Head", "Head"]]})"), a.skeleton, b.skeleton);
-  const sm::MajorPairs major = sm::validateMajorPairs(pairing, a, segA, b, segB);
-  const sm::SphereParameterization pa = sm::parameterizeHierarchical(a, segA);
-  const sm::SphereParameterization pb = sm::parameterizeHierarchical(b, segB);
+  const smtest::PreparedPair r =
+      smtest::prepareBuiltinPair("biped", "quadruped", R"({"pairs": [["Hips", "Hips"], ["Head", "Head"]]})");
+  const sm::Character &a = r.a, &b = r.b;
+  const sm::SphereParameterization &pa = r.pa, &pb = r.pb;
+  const sm::MajorPairs& major = r.major;
   const sm::AlignOptions options;
   std::vector<std::string> stages;
   const sm::Alignment al = sm::alignCharacters(pa, pb, major, options, [&](std::string_view stage, double) {
@@ -486,10 +485,12 @@ TEST(AlignCharacters, BuiltinQuadrupedAndHexapodByTheirFullPairingFile) {
   ASSERT_TRUE(in);
   const sm::Pairing pairing = sm::pairingFromJson(nlohmann::json::parse(in), a.skeleton, b.skeleton);
   const sm::MajorPairs major = sm::validateMajorPairs(pairing, a, segA, b, segB);
-  const sm::Alignment al =
-      sm::alignCharacters(sm::parameterizeHierarchical(a, segA), sm::parameterizeHierarchical(b, segB), major);
+  const sm::SphereParameterization pa = sm::parameterizeHierarchical(a, segA), pb = sm::parameterizeHierarchical(b, segB);
+  const sm::Alignment al = sm::alignCharacters(pa, pb, major);
   ASSERT_EQ(al.pairs.size(), 11u);
   expectAlignmentInvariants(al);
+  // Stage 5 on it (issue 6, item 2): the common mesh of all eleven spheres.
+  smtest::expectCommonMeshInvariants(sm::buildCommonMesh(al, pa, pb), a, pa, b, pb);
 }
 
 namespace {
@@ -528,11 +529,13 @@ TEST_P(AlignPairingFile, KeepsTheInvariants) {
   const sm::MajorPairs major = sm::validateMajorPairs(pairing, *a, segA, *b, segB);
   sm::AlignOptions options;
   options.piecewise = GetParam().piecewise;
-  const sm::Alignment al = sm::alignCharacters(sm::parameterizeHierarchical(*a, segA), sm::parameterizeHierarchical(*b, segB),
-                                               major, options);
+  const sm::SphereParameterization pa = sm::parameterizeHierarchical(*a, segA), pb = sm::parameterizeHierarchical(*b, segB);
+  const sm::Alignment al = sm::alignCharacters(pa, pb, major, options);
   EXPECT_EQ(al.pairs.size(), pairing.pairs.size());
   EXPECT_EQ(al.piecewise, options.piecewise);
   expectAlignmentInvariants(al);
+  // Stage 5 on every aligned test pair (issue 6, item 2).
+  smtest::expectCommonMeshInvariants(sm::buildCommonMesh(al, pa, pb), *a, pa, *b, pb);
 }
 
 INSTANTIATE_TEST_SUITE_P(Corpus, AlignPairingFile,

@@ -2,6 +2,8 @@
 
 #include "builtin/builtin.h"
 #include "io/gltf_load.h"
+#include "segment/segment.h"
+#include "sphere/parameterize.h"
 
 #include <cmath>
 #include <cstdlib>
@@ -28,6 +30,19 @@ std::optional<sm::Character> characterByStem(const std::string& stem) {
   const std::string path = corpusFile(stem + ".glb");
   if (path.empty()) return std::nullopt;
   return sm::loadGltfFile(path);
+}
+
+PreparedPair prepareBuiltinPair(const std::string& a, const std::string& b, const std::string& pairsJson) {
+  PreparedPair r;
+  r.a = sm::builtinCharacter(a).make();
+  r.b = sm::builtinCharacter(b).make();
+  r.segA = sm::segmentCharacter(r.a);
+  r.segB = sm::segmentCharacter(r.b);
+  const sm::Pairing pairing = sm::pairingFromJson(nlohmann::json::parse(pairsJson), r.a.skeleton, r.b.skeleton);
+  r.major = sm::validateMajorPairs(pairing, r.a, r.segA, r.b, r.segB);
+  r.pa = sm::parameterizeHierarchical(r.a, r.segA);
+  r.pb = sm::parameterizeHierarchical(r.b, r.segB);
+  return r;
 }
 
 std::vector<uint8_t> bytesOf(const std::string& s) { return std::vector<uint8_t>(s.begin(), s.end()); }

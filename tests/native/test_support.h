@@ -9,6 +9,9 @@
 #include <vector>
 
 #include "character/character.h"
+#include "pairing/major_pairs.h"
+#include "segment/segmentation.h"
+#include "sphere/sphere_param.h"
 
 namespace smtest {
 
@@ -20,6 +23,16 @@ std::string corpusFile(const std::string& name);
 /// A test character by name: a built-in id (biped, quadruped, hexapod) or the stem of a corpus
 /// file ("fox" for fox.glb); nullopt when it names a corpus file and the corpus is absent.
 std::optional<sm::Character> characterByStem(const std::string& stem);
+
+/// Two built-in characters made ready for stages 3–5: segmented, their pairing `pairsJson`
+/// validated, both parameterized hierarchically.
+struct PreparedPair {
+  sm::Character a, b;
+  sm::Segmentation segA, segB;
+  sm::MajorPairs major;
+  sm::SphereParameterization pa, pb;
+};
+PreparedPair prepareBuiltinPair(const std::string& a, const std::string& b, const std::string& pairsJson);
 
 struct TinyGltfOptions {
   bool skin = true;

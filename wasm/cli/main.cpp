@@ -10,6 +10,10 @@
 //                                            stages 3–4: merges the spheres of unpaired joints and
 //                                            aligns every pair (Alg. 6, or piece-wise); JSON figures,
 //                                            OUT.glb with nodes A:<joint>, B:<joint>
+//   spheremorph morph A B --pairs P.json [-o OUT.glb] [--piecewise] [--alpha X] [--beta X] [--json]
+//                                            stages 3–5: aligns, then the compatible remesh (the
+//                                            common mesh of both characters); JSON figures;
+//                                            OUT.glb: A's side, B's alongside (io/morph_glb.h)
 //   spheremorph generate DIR                 writes the built-in characters DIR/<id>.glb
 //   spheremorph segment FILE [--json] [--glb OUT.glb] [--field dominant|sum] [--crease λ]
 //                          [--smooth N] [--snap κ] [--keep-share s] [--boundary mincut|levelset]
@@ -24,6 +28,7 @@
 //
 // FILE may be a .glb/.gltf path or builtin:<id> (biped, quadruped, hexapod). Any failure prints
 // "error: <what, where>" on stderr and exits with status 2.
+#include <chrono>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -33,6 +38,8 @@
 #include <vector>
 
 #include "align/align_json.h"
+#include "io/morph_glb.h"
+#include "remesh/common_mesh_json.h"
 #include "bench.h"
 #include "builtin/builtin.h"
 #include "common/error.h"
@@ -51,7 +58,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: spheremorph inspect FILE [--json] | convert IN OUT.glb | suggest-pairs A B | "
-    "check-pairs A B --pairs P.json | align A B --pairs P.json [--alpha X] [--beta X] [--piecewise] [--json] [--spheres OUT.glb] | generate DIR | segment FILE [--json] [--glb OUT.glb] [--field dominant|sum] [--crease L] "
+    "check-pairs A B --pairs P.json | align A B --pairs P.json [--alpha X] [--beta X] [--piecewise] [--json] [--spheres OUT.glb] | morph A B --pairs P.json [-o OUT.glb] [--piecewise] [--alpha X] [--beta X] [--json] | generate DIR | segment FILE [--json] [--glb OUT.glb] [--field dominant|sum] [--crease L] "
     "[--smooth N] [--snap K] [--keep-share S] [--boundary mincut|levelset] [--epsilon E] [--cut-crease L] [--band N] [--crossing-radius R] | param FILE [--single-sphere] [--json] [--spheres OUT.glb] | "
     "bench [load|generate|segment|param] [FILE...]";
 
@@ -193,6 +200,48 @@ int run(const std::vector<std::string>& args) {
                   << s["rbf_max_displacement"] << "\n";
     }
     if (!spheres.empty()) sm::writeFileBytes(sm::alignedSpheresGlb(alignment, a.skeleton, b.skeleton), spheres);
+    return 0;
+  }
+  if (cmd == "morph") {
+    std::string files[2], pairsFile, output;
+    bool json = false;
+    sm::AlignOptions options;
+    int n = 0;
+    for (std::size_t i = 1; i < args.size(); ++i) {
+      if (args[i] == "--pairs" && i + 1 < args.size()) pairsFile = args[++i];
+      else if (args[i] == "--json") json = true;
+      else if (args[i] == "--piecewise") options.piecewise = true;
+      else if (args[i] == "--alpha" && i + 1 < args.size()) options.boneAxis.alpha = numberArgument(args[i], args[i + 1]), ++i;
+      else if (args[i] == "--beta" && i + 1 < args.size()) options.boneAxis.beta = numberArgument(args[i], args[i + 1]), ++i;
+      else if (args[i] == "-o" && i + 1 < args.size()) output = args[++i];
+      else if (n < 2 && args[i].rfind("-", 0) != 0) files[n++] = args[i];
+      else throw UsageError("morph takes A, B, --pairs P.json, -o OUT.glb, --piecewise, --alpha X, --beta X and --json (" + std::string(kUsage) + ")");
+    }
+    if (n != 2 || pairsFile.empty()) throw UsageError("morph needs A, B and --pairs P.json (" + std::string(kUsage) + ")");
+    const auto started = std::chrono::steady_clock::now();
+    const sm::Character a = loadArgument(files[0]);
+    const sm::Character b = loadArgument(files[1]);
+    const sm::Pairing pairing = readPairing(pairsFile, a, b);
+    const sm::Segmentation segA = sm::segmentCharacter(a), segB = sm::segmentCharacter(b);
+    const sm::MajorPairs major = sm::validateMajorPairs(pairing, a, segA, b, segB);
+    const sm::SphereParameterization pa = sm::parameterizeHierarchical(a, segA);
+    const sm::SphereParameterization pb = sm::parameterizeHierarchical(b, segB);
+    const sm::Alignment alignment = sm::alignCharacters(pa, pb, major, options);
+    const sm::CommonMesh common = sm::buildCommonMesh(alignment, pa, pb);
+    const sm::CommonMeshExactness exactness = sm::measureExactness(common, a, b);
+    nlohmann::json j = sm::commonMeshToJson(common, exactness, static_cast<int>(alignment.pairs.size()));
+    j["mode"] = options.piecewise ? "piecewise" : "hierarchical";
+    j["major_spheres"] = alignment.pairs.size();
+    j["align_seconds"] = alignment.seconds;
+    j["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    if (!output.empty()) sm::writeFileBytes(sm::morphGlb(common, a, pa, b, pb), output);
+    if (json) {
+      std::cout << j.dump() << "\n";
+    } else {
+      std::cout << a.name << " / " << b.name << " (" << j["mode"].get<std::string>() << "): common mesh "
+                << j["common_vertices"] << " vertices, " << j["common_triangles"] << " triangles, Hausdorff A "
+                << j["hausdorff_a"] << ", B " << j["hausdorff_b"] << " of the diagonals, " << j["seconds"] << " s\n";
+    }
     return 0;
   }
   if (cmd == "generate") {

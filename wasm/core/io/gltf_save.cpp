@@ -32,7 +32,20 @@ Eigen::Index colorKey(const Vec4f& c) {
 
 // Writes `mesh` as a glTF mesh with one primitive per material; with `skin`, JOINTS/WEIGHTS.
 int writeMesh(tinygltf::Model& model, GltfBufferWriter& writer, const Mesh& mesh, const std::string& name,
-              const SkinWeights* skin) {
+              const SkinWeights* skin, const std::vector<CornerAttribute>& extra = {}) {
+  for (const CornerAttribute& e : extra)
+    if (e.semantic.empty() || e.semantic[0] != '_' || e.components < 1 || e.components > 4 ||
+        e.values.size() != 3 * std::size_t(mesh.triangleCount()) * e.components)
+      throw InvariantError("glTF export: corner attribute '" + e.semantic + "' does not fit the mesh");
+  // Corners with equal extra attributes at one vertex share an id (the key's last element).
+  std::map<std::pair<int, std::vector<float>>, int> extraIds;
+  std::vector<int> extraId(extra.empty() ? 0 : 3 * std::size_t(mesh.triangleCount()), 0);
+  for (std::size_t c = 0; c < extraId.size(); ++c) {
+    std::vector<float> values;
+    for (const CornerAttribute& e : extra)
+      values.insert(values.end(), e.values.begin() + c * e.components, e.values.begin() + (c + 1) * e.components);
+    extraId[c] = extraIds.emplace(std::pair{mesh.triangles[c / 3][c % 3], std::move(values)}, int(extraIds.size())).first->second;
+  }
   tinygltf::Mesh out;
   out.name = name;
   std::vector<int> materials = mesh.triangleMaterial;
@@ -45,8 +58,9 @@ int writeMesh(tinygltf::Model& model, GltfBufferWriter& writer, const Mesh& mesh
 
   for (int material : materials) {
     // Split welded vertices again where corner attributes differ.
-    std::map<std::tuple<int, float, float, float, float, float, Eigen::Index>, uint32_t> corner;
+    std::map<std::tuple<int, float, float, float, float, float, Eigen::Index, int>, uint32_t> corner;
     std::vector<float> pos, nor, uv, col;
+    std::vector<std::vector<float>> extraValues(extra.size());
     std::vector<uint32_t> indices;
     std::vector<int> sourceVertex;
     for (int t = 0; t < mesh.triangleCount(); ++t) {
@@ -61,7 +75,8 @@ int writeMesh(tinygltf::Model& model, GltfBufferWriter& writer, const Mesh& mesh
         // Colours split vertices too: key them by the corner that first had the colour.
         const Vec4f color = mesh.hasColors() ? mesh.cornerColors[3 * t + k] : Vec4f::Zero();
         auto key = std::make_tuple(v, n.x(), n.y(), n.z(), u.x(), u.y(),
-                                   mesh.hasColors() ? colorKey(color) : Eigen::Index(0));
+                                   mesh.hasColors() ? colorKey(color) : Eigen::Index(0),
+                                   extra.empty() ? 0 : extraId[3 * t + k]);
         auto [it, added] = corner.emplace(key, static_cast<uint32_t>(sourceVertex.size()));
         if (added) {
           sourceVertex.push_back(v);
@@ -70,6 +85,10 @@ int writeMesh(tinygltf::Model& model, GltfBufferWriter& writer, const Mesh& mesh
           if (mesh.hasNormals()) nor.insert(nor.end(), {n.x(), n.y(), n.z()});
           if (mesh.hasUVs()) uv.insert(uv.end(), {u.x(), u.y()});
           if (mesh.hasColors()) col.insert(col.end(), {color[0], color[1], color[2], color[3]});
+          for (std::size_t e = 0; e < extra.size(); ++e) {
+            const auto from = extra[e].values.begin() + (3 * t + k) * extra[e].components;
+            extraValues[e].insert(extraValues[e].end(), from, from + extra[e].components);
+          }
         }
         indices.push_back(it->second);
       }
@@ -84,6 +103,18 @@ int writeMesh(tinygltf::Model& model, GltfBufferWriter& writer, const Mesh& mesh
       prim.attributes["TEXCOORD_0"] = writer.accessor(uv, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, 2, kArrayBuffer, false);
     if (mesh.hasColors())
       prim.attributes["COLOR_0"] = writer.accessor(col, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, 4, kArrayBuffer, false);
+    static const int kTypes[] = {0, TINYGLTF_TYPE_SCALAR, TINYGLTF_TYPE_VEC2, TINYGLTF_TYPE_VEC3, TINYGLTF_TYPE_VEC4};
+    for (std::size_t e = 0; e < extra.size(); ++e) {
+      const CornerAttribute& a = extra[e];
+      if (a.unsignedShort) {
+        std::vector<uint16_t> values(extraValues[e].begin(), extraValues[e].end());
+        prim.attributes[a.semantic] =
+            writer.accessor(values, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, kTypes[a.components], a.components, kArrayBuffer, false);
+      } else {
+        prim.attributes[a.semantic] =
+            writer.accessor(extraValues[e], TINYGLTF_COMPONENT_TYPE_FLOAT, kTypes[a.components], a.components, kArrayBuffer, false);
+      }
+    }
     if (skin) {
       const std::size_t n = sourceVertex.size();
       for (int s = 0; s < sets; ++s) {
@@ -241,7 +272,7 @@ std::vector<uint8_t> saveGlb(const Character& c, const SaveOptions& options) {
   model.skins.push_back(skin);
   tinygltf::Node meshNode;
   meshNode.name = c.name.empty() ? "Character" : c.name;
-  meshNode.mesh = writeMesh(model, writer, c.mesh, meshNode.name, &c.skin);
+  meshNode.mesh = writeMesh(model, writer, c.mesh, meshNode.name, &c.skin, options.cornerAttributes);
   meshNode.skin = 0;
   model.nodes.push_back(std::move(meshNode));
   scene.nodes.push_back(static_cast<int>(model.nodes.size()) - 1);
@@ -252,6 +283,14 @@ std::vector<uint8_t> saveGlb(const Character& c, const SaveOptions& options) {
         model.nodes[a.node].mesh = writeMesh(model, writer, a.mesh, a.name, nullptr);
 
   writeAnimations(model, writer, c);
+  if (!options.extras.empty() || !options.attachments.empty()) {
+    tinygltf::Value::Object ours;
+    for (const auto& [key, value] : options.extras) ours[key] = tinygltf::Value(value);
+    for (const auto& [key, bytes] : options.attachments) ours[key] = tinygltf::Value(writer.view(bytes.data(), bytes.size(), 0));
+    tinygltf::Value::Object extras;
+    extras["spheremorph"] = tinygltf::Value(std::move(ours));
+    model.asset.extras = tinygltf::Value(std::move(extras));
+  }
   model.scenes.push_back(scene);
   model.defaultScene = 0;
   model.buffers[0].name = "";

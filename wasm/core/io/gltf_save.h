@@ -15,9 +15,23 @@
 
 namespace sm {
 
+/// An application-specific vertex attribute of the skinned mesh, given per corner.
+struct CornerAttribute {
+  std::string semantic;        // "_NAME" (glTF: application-specific semantics start with "_")
+  int components = 1;          // 1 to 4 (SCALAR, VEC2, VEC3, VEC4)
+  bool unsignedShort = false;  // UNSIGNED_SHORT components (integers below 65536), else FLOAT
+  std::vector<float> values;   // corner 3·t + k's components at (3·t + k)·components
+};
+
 struct SaveOptions {
   std::string generator = "SphereMorph";
   bool accessories = true;  // write the rigid accessories
+  /// Written on the skinned mesh's primitives; vertices are split where these differ too.
+  std::vector<CornerAttribute> cornerAttributes;
+  /// asset.extras.spheremorph: these numbers, and per attachment the index of the bufferView
+  /// that holds its bytes (e.g. a second character's whole GLB).
+  std::vector<std::pair<std::string, double>> extras;
+  std::vector<std::pair<std::string, std::vector<uint8_t>>> attachments;
 };
 
 std::vector<uint8_t> saveGlb(const Character& character, const SaveOptions& options = {});

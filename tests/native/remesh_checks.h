@@ -1,0 +1,16 @@
+// Checks of the compatible remesh (issue 6, item 2) shared by the remesh and the alignment tests.
+#pragma once
+
+#include "character/character.h"
+#include "remesh/common_mesh.h"
+
+namespace smtest {
+
+/// One closed, manifold, genus-0 piece; both sides within 1e-5 of their diagonals of their
+/// characters' surfaces (sampled Hausdorff); every corner's surface point where its vertex is; the
+/// sides' attributes well formed (valid materials, unit normals, skin rows summing to 1 over
+/// valid joints).
+void expectCommonMeshInvariants(const sm::CommonMesh& cm, const sm::Character& a, const sm::SphereParameterization& pa,
+                                const sm::Character& b, const sm::SphereParameterization& pb);
+
+}  // namespace smtest

@@ -1,0 +1,204 @@
+// Stage 5: the compatible remesh (issue 6) — the overlay of two spheres and the common mesh.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <random>
+#include <set>
+
+#include "align/hierarchical_alignment.h"
+#include "mesh/predicates.h"
+#include "mesh/surface_distance.h"
+#include "mesh/topology.h"
+#include "remesh/common_mesh.h"
+#include "remesh/sphere_overlay.h"
+#include "sphere/spherical_geometry.h"
+#include "remesh_checks.h"
+#include "test_support.h"
+
+namespace {
+
+struct TestSphere {
+  std::vector<sm::Vec3> x;
+  std::vector<std::array<int, 3>> t;
+  sm::SphereMeshView view() const { return {x, t}; }
+};
+
+// The octahedron with every face cut into 4^levels, on the unit sphere, turned by `turn`.
+TestSphere octaSphere(int levels, const sm::Mat3& turn = sm::Mat3::Identity()) {
+  TestSphere s;
+  s.x = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  s.t = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+  for (int l = 0; l < levels; ++l) {
+    std::map<std::pair<int, int>, int> mid;
+    auto midpoint = [&](int a, int b) {
+      const auto key = std::minmax(a, b);
+      const auto it = mid.find(key);
+      if (it != mid.end()) return it->second;
+      s.x.push_back((s.x[a] + s.x[b]).normalized());
+      return mid[key] = int(s.x.size()) - 1;
+    };
+    std::vector<std::array<int, 3>> next;
+    for (const auto& [a, b, c] : s.t) {
+      const int ab = midpoint(a, b), bc = midpoint(b, c), ca = midpoint(c, a);
+      next.insert(next.end(), {{a, ab, ca}, {ab, b, bc}, {ca, bc, c}, {ab, bc, ca}});
+    }
+    s.t = std::move(next);
+  }
+  for (sm::Vec3& p : s.x) p = (turn * p).normalized();
+  return s;
+}
+
+double totalArea(const sm::SphereOverlay& o) {
+  double sum = 0;
+  for (const auto& [a, b, c] : o.triangles) sum += sm::sphericalArea(o.positions[a], o.positions[b], o.positions[c]);
+  return sum;
+}
+
+bool inside(const sm::Vec3& p, const sm::Vec3& a, const sm::Vec3& b, const sm::Vec3& c) {
+  return sm::orientSphere(a, b, p) > 0 && sm::orientSphere(b, c, p) > 0 && sm::orientSphere(c, a, p) > 0;
+}
+
+}  // namespace
+
+// Two spheres in general position: the overlay refines both. Every result triangle lies in the A
+// and the B triangle it names, the areas add up to the sphere's, and the counts obey Euler's
+// formula with one vertex per crossing.
+TEST(SphereOverlay, RefinesBothMeshesOfTwoSpheresInGeneralPosition) {
+  const TestSphere a = octaSphere(3);
+  const TestSphere b = octaSphere(2, sm::Mat3(Eigen::AngleAxisd(0.3, sm::Vec3(1, 2, 3).normalized())));
+  const std::vector<uint8_t> all(b.t.size(), 1);
+  const sm::SphereOverlay o = sm::overlaySpheres(a.view(), b.view(), all, {});
+  EXPECT_NEAR(totalArea(o), 4 * std::numbers::pi, 1e-9);
+  const sm::TopologyReport topo = sm::analyzeTopology(int(o.positions.size()), o.triangles);
+  EXPECT_TRUE(topo.isSphere());
+  EXPECT_EQ(o.positions.size(), a.x.size() + b.x.size() + std::size_t(o.crossings));
+  // One vertex per proper crossing of an A edge with a B edge (counted here over all pairs), and
+  // none where neither mesh has an edge.
+  std::set<std::pair<int, int>> edgesA, edgesB;
+  for (const auto& tri : a.t)
+    for (int k = 0; k < 3; ++k) edgesA.insert(std::minmax(tri[k], tri[(k + 1) % 3]));
+  for (const auto& tri : b.t)
+    for (int k = 0; k < 3; ++k) edgesB.insert(std::minmax(tri[k], tri[(k + 1) % 3]));
+  int crossings = 0;
+  for (const auto& [a0, a1] : edgesA)
+    for (const auto& [b0, b1] : edgesB) {
+      const sm::Vec3 &p0 = a.x[a0], &p1 = a.x[a1], &q0 = b.x[b0], &q1 = b.x[b1];
+      crossings += (p0 + p1).dot(q0 + q1) > 0 && sm::orientSphere(p0, p1, q0) * sm::orientSphere(p0, p1, q1) < 0 &&
+                   sm::orientSphere(q0, q1, p0) * sm::orientSphere(q0, q1, p1) < 0;
+    }
+  EXPECT_EQ(o.crossings, crossings);
+  EXPECT_GT(o.crossings, int(b.t.size()));
+  int countA = 0, countB = 0;
+  for (std::size_t v = 0; v < o.positions.size(); ++v) {
+    if (o.vertexA[v] >= 0) {
+      ++countA;
+      EXPECT_EQ(o.positions[v], a.x[o.vertexA[v]]);
+    }
+    if (o.vertexB[v] >= 0) {
+      ++countB;
+      EXPECT_EQ(o.positions[v], b.x[o.vertexB[v]]);
+    }
+  }
+  EXPECT_EQ(countA, int(a.x.size()));
+  EXPECT_EQ(countB, int(b.x.size()));
+  for (std::size_t f = 0; f < o.triangles.size(); ++f) {
+    const auto& [p, q, r] = o.triangles[f];
+    const sm::Vec3 centre = (o.positions[p] + o.positions[q] + o.positions[r]).normalized();
+    ASSERT_GE(o.triangleB[f], 0);
+    const auto& ta = a.t[o.triangleA[f]];
+    const auto& tb = b.t[o.triangleB[f]];
+    EXPECT_TRUE(inside(centre, a.x[ta[0]], a.x[ta[1]], a.x[ta[2]])) << f;
+    EXPECT_TRUE(inside(centre, b.x[tb[0]], b.x[tb[1]], b.x[tb[2]])) << f;
+  }
+}
+
+// Only part of B is put in, and B shares A's vertices on a loop (the equator of two spheres cut
+// alike there): nothing is cut along the shared loop, the uncovered half keeps A's triangles
+// whole, and B's triangles cover exactly A's northern half.
+TEST(SphereOverlay, SharedLoopVerticesAreNotCutAndOnlyTheInsertedRegionIsCovered) {
+  const TestSphere a = octaSphere(2);
+  TestSphere b = octaSphere(2);
+  // B: the same mesh with its strictly northern vertices turned about z (the equator stays).
+  const sm::Mat3 turn(Eigen::AngleAxisd(0.2, sm::Vec3::UnitZ()));
+  std::vector<int> shared(b.x.size(), -1);
+  for (std::size_t v = 0; v < b.x.size(); ++v) {
+    if (std::abs(b.x[v].z()) < 1e-12) shared[v] = int(v);
+    else if (b.x[v].z() > 0 && b.x[v].z() < 0.99) b.x[v] = turn * b.x[v];
+  }
+  std::vector<uint8_t> north(b.t.size());
+  for (std::size_t f = 0; f < b.t.size(); ++f)
+    north[f] = (b.x[b.t[f][0]] + b.x[b.t[f][1]] + b.x[b.t[f][2]]).z() > 0;
+  const sm::SphereOverlay o = sm::overlaySpheres(a.view(), b.view(), north, shared);
+  EXPECT_GT(o.crossings, 0);
+  EXPECT_NEAR(totalArea(o), 4 * std::numbers::pi, 1e-9);
+  EXPECT_TRUE(sm::analyzeTopology(int(o.positions.size()), o.triangles).isSphere());
+  double coveredArea = 0;
+  int southern = 0;
+  for (std::size_t f = 0; f < o.triangles.size(); ++f) {
+    const auto& [p, q, r] = o.triangles[f];
+    const bool aNorth = (a.x[a.t[o.triangleA[f]][0]] + a.x[a.t[o.triangleA[f]][1]] + a.x[a.t[o.triangleA[f]][2]]).z() > 0;
+    EXPECT_EQ(o.triangleB[f] >= 0, aNorth) << f;
+    if (o.triangleB[f] >= 0) coveredArea += sm::sphericalArea(o.positions[p], o.positions[q], o.positions[r]);
+    southern += !aNorth;
+  }
+  EXPECT_NEAR(coveredArea, 2 * std::numbers::pi, 1e-9);
+  int southernA = 0;
+  for (const auto& tri : a.t) southernA += (a.x[tri[0]] + a.x[tri[1]] + a.x[tri[2]]).z() < 0;
+  EXPECT_EQ(southern, southernA);  // the south is not refined
+  // The equator's vertices are A's and B's at once; no crossing lies on it.
+  for (std::size_t v = 0; v < o.positions.size(); ++v)
+    if (std::abs(o.positions[v].z()) < 1e-12) {
+      EXPECT_GE(o.vertexA[v], 0);
+      EXPECT_GE(o.vertexB[v], 0);
+    }
+}
+
+TEST(SphereOverlay, CentralProjectionBarycentricsOfPointsOnTheSphere) {
+  const sm::Vec3 p(1, 0, 0), q(0, 1, 0), r(0, 0, 1);
+  EXPECT_NEAR((sm::sphereBarycentric(sm::Vec3(1, 1, 1).normalized(), p, q, r) - sm::Vec3(1, 1, 1) / 3).norm(), 0, 1e-15);
+  // On the edge p–q the weight of r is 0; the flat point (p + 3q)/4 projects to x.
+  const sm::Vec3 x = (p + 3 * q).normalized();
+  EXPECT_NEAR((sm::sphereBarycentric(x, p, q, r) - sm::Vec3(0.25, 0.75, 0)).norm(), 0, 1e-15);
+  EXPECT_NEAR((sm::sphereBarycentric(p, p, q, r) - sm::Vec3(1, 0, 0)).norm(), 0, 1e-15);
+}
+
+// The default pair of the page (the built-in biped and quadruped by their roots and heads): the
+// common mesh of its alignment keeps item 2's invariants, and it holds every vertex of both.
+TEST(CommonMesh, BuiltinBipedAndQuadrupedByRootsAndHeadsIsOneClosedMeshExactAtBothEnds) {
+  const smtest::PreparedPair r =
+      smtest::prepareBuiltinPair("biped", "quadruped", R"({"pairs": [["Hips", "Hips"], ["Head", "Head"]]})");
+  const sm::SphereParameterization &pa = r.pa, &pb = r.pb;
+  const sm::Alignment al = sm::alignCharacters(pa, pb, r.major);
+  std::vector<std::string> stages;
+  const sm::CommonMesh cm = sm::buildCommonMesh(al, pa, pb, {}, [&](std::string_view stage, double) {
+    if (stages.empty() || stages.back() != stage) stages.emplace_back(stage);
+  });
+  EXPECT_EQ(stages, std::vector<std::string>{"remesh"});
+  smtest::expectCommonMeshInvariants(cm, r.a, pa, r.b, pb);
+  EXPECT_GE(cm.positionA.size(), pa.mesh.positions.size());
+  EXPECT_GE(cm.positionA.size(), pb.mesh.positions.size());
+  EXPECT_GT(cm.crossings, 0);
+  for (int p = 0; p < 2; ++p) EXPECT_GT(std::count(cm.trianglePair.begin(), cm.trianglePair.end(), p), 0);
+}
+
+// The exactness check's distance: hand values of the closest point in each region of a triangle,
+// and the Hausdorff distance of a square to the same square lifted by 0.25 (0.25 each way) and to
+// itself cut differently (0).
+TEST(SurfaceDistance, ClosestPointsAndHausdorffDistanceWithHandValues) {
+  const sm::Vec3 a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
+  EXPECT_NEAR((sm::closestPointOnTriangle(sm::Vec3(0.2, 0.3, 5), a, b, c) - sm::Vec3(0.2, 0.3, 0)).norm(), 0, 1e-15);  // face
+  EXPECT_EQ(sm::closestPointOnTriangle(sm::Vec3(-1, -1, 0), a, b, c), a);                        // vertex
+  EXPECT_EQ(sm::closestPointOnTriangle(sm::Vec3(0.5, -2, 1), a, b, c), sm::Vec3(0.5, 0, 0));     // edge a–b
+  EXPECT_NEAR((sm::closestPointOnTriangle(sm::Vec3(1, 1, 0), a, b, c) - sm::Vec3(0.5, 0.5, 0)).norm(), 0, 1e-15);  // edge b–c
+  const std::vector<sm::Vec3> square = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  const std::vector<std::array<int, 3>> cut1 = {{0, 1, 2}, {0, 2, 3}}, cut2 = {{0, 1, 3}, {1, 2, 3}};
+  std::vector<sm::Vec3> lifted = square;
+  for (sm::Vec3& p : lifted) p.z() = 0.25;
+  EXPECT_NEAR(sm::hausdorffDistance(square, cut1, lifted, cut1), 0.25, 1e-15);
+  EXPECT_NEAR(sm::hausdorffDistance(square, cut1, square, cut2), 0.0, 1e-15);
+  const sm::SurfaceDistance d(square, cut1);
+  EXPECT_NEAR(d.distance(sm::Vec3(3, 0.5, 0)), 2.0, 1e-15);  // far outside the grid
+  EXPECT_NEAR(d.distance(sm::Vec3(0.5, 0.5, -1)), 1.0, 1e-15);
+}

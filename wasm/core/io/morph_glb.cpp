@@ -1,0 +1,81 @@
+#include "io/morph_glb.h"
+
+#include "io/gltf_save.h"
+
+namespace sm {
+
+std::vector<uint8_t> morphGlb(const CommonMesh& mesh, const Character& a, const SphereParameterization& pa,
+                              const Character& b, const SphereParameterization& pb) {
+  CommonSide sideA = commonSide(mesh, Side::A, pa);
+  const CommonSide sideB = commonSide(mesh, Side::B, pb);
+  Character out = a.copy();
+  out.mesh = std::move(sideA.mesh);
+  out.skin = std::move(sideA.skin);
+
+  SaveOptions options;
+  const std::size_t corners = 3 * mesh.triangles.size();
+  auto attribute = [&](const char* semantic, int components, bool unsignedShort) -> std::vector<float>& {
+    options.cornerAttributes.push_back({semantic, components, unsignedShort, {}});
+    options.cornerAttributes.back().values.reserve(corners * components);
+    return options.cornerAttributes.back().values;
+  };
+  const Mesh& mb = sideB.mesh;
+  {
+    std::vector<float>& v = attribute("_POSITION_B", 3, false);
+    for (std::size_t c = 0; c < corners; ++c) {
+      const Vec3& p = mb.positions[mesh.triangles[c / 3][c % 3]];
+      v.insert(v.end(), {float(p.x()), float(p.y()), float(p.z())});
+    }
+  }
+  {
+    std::vector<float>& v = attribute("_NORMAL_B", 3, false);
+    for (std::size_t c = 0; c < corners; ++c) {
+      Vec3f n = Vec3f(0, 1, 0);
+      if (mb.hasNormals()) {
+        n = mb.cornerNormals[c];
+      } else {
+        const auto& t = mesh.triangles[c / 3];
+        const Vec3 f = (mb.positions[t[1]] - mb.positions[t[0]]).cross(mb.positions[t[2]] - mb.positions[t[0]]);
+        if (f.norm() > 0) n = f.normalized().cast<float>();
+      }
+      v.insert(v.end(), {n.x(), n.y(), n.z()});
+    }
+  }
+  if (mb.hasUVs()) {
+    std::vector<float>& v = attribute("_TEXCOORD_B", 2, false);
+    for (std::size_t c = 0; c < corners; ++c) v.insert(v.end(), {mb.cornerUVs[c].x(), mb.cornerUVs[c].y()});
+  }
+  if (mb.hasColors()) {
+    std::vector<float>& v = attribute("_COLOR_B", 4, false);
+    for (std::size_t c = 0; c < corners; ++c) v.insert(v.end(), mb.cornerColors[c].data(), mb.cornerColors[c].data() + 4);
+  }
+  {
+    std::vector<float>& v = attribute("_MATERIAL_B", 1, false);
+    for (std::size_t c = 0; c < corners; ++c) v.push_back(float(mb.triangleMaterial[c / 3]));
+  }
+  {
+    std::vector<float>& joints = attribute("_JOINTS_B", 4, true);
+    std::vector<float>& weights = attribute("_WEIGHTS_B", 4, false);
+    for (std::size_t c = 0; c < corners; ++c) {
+      const int vtx = mesh.triangles[c / 3][c % 3];
+      const int from = sideB.skin.offsets[vtx], n = std::min(4, sideB.skin.influenceCount(vtx));
+      float total = 0;
+      for (int k = 0; k < n; ++k) total += sideB.skin.weights[from + k];
+      for (int k = 0; k < 4; ++k) {
+        joints.push_back(k < n ? float(sideB.skin.joints[from + k]) : 0.0f);
+        weights.push_back(k < n && total > 0 ? sideB.skin.weights[from + k] / total : 0.0f);
+      }
+    }
+  }
+  {
+    std::vector<float>& v = attribute("_COMMON_VERTEX", 1, false);
+    for (std::size_t c = 0; c < corners; ++c) v.push_back(float(mesh.triangles[c / 3][c % 3]));
+  }
+  options.extras = {{"morph_version", 1.0},
+                    {"common_vertices", double(mesh.positionA.size())},
+                    {"common_triangles", double(mesh.triangles.size())}};
+  options.attachments.emplace_back("b_glb", saveGlb(b));
+  return saveGlb(out, options);
+}
+
+}  // namespace sm

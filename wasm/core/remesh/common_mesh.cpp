@@ -1,0 +1,257 @@
+#include "remesh/common_mesh.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <string>
+#include <unordered_map>
+
+#include "common/error.h"
+
+namespace sm {
+
+void CommonMeshOptions::validate() const {
+  overlay.validate();
+  if (!(loopTolerance > 0 && loopTolerance < 1e-3)) throw InputError("remesh loop tolerance must be in (0, 1e-3) rad");
+}
+
+Vec3 planarBarycentric(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 e0 = b - a, e1 = c - a, d = p - a;
+  const double d00 = e0.dot(e0), d01 = e0.dot(e1), d11 = e1.dot(e1), d20 = d.dot(e0), d21 = d.dot(e1);
+  const double det = d00 * d11 - d01 * d01;
+  if (!(det > 0)) return Vec3(1, 0, 0);
+  const double v = (d11 * d20 - d01 * d21) / det, w = (d00 * d21 - d01 * d20) / det;
+  Vec3 out(1 - v - w, v, w);
+  out = out.cwiseMax(0.0);
+  return out / out.sum();
+}
+
+namespace {
+
+using Shield = SegmentSphere::Shield;
+
+const Shield& shieldFor(const SegmentSphere& s, int childSegment) {
+  for (const Shield& shield : s.shields)
+    if (shield.child == childSegment) return shield;
+  throw InvariantError("remesh: a major child has no shield on its parent's sphere");
+}
+
+double diagonal(const Mesh& m) {
+  Vec3 lo = Vec3::Constant(INFINITY), hi = Vec3::Constant(-INFINITY);
+  for (const Vec3& p : m.positions) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  return m.positions.empty() ? 1.0 : (hi - lo).norm();
+}
+
+std::string pairName(int p) { return "pair " + std::to_string(p); }
+
+std::vector<Vec3> pointsOf(const std::vector<Vec3>& x, const std::vector<int>& vertices) {
+  std::vector<Vec3> out;
+  out.reserve(vertices.size());
+  for (int v : vertices) out.push_back(x[v]);
+  return out;
+}
+
+// For each point of `from`, the nearest point of `to`, when it is within `tolerance` and no other
+// point of `from` took it; nothing if the two sets do not match so. Cost: O(n²) (loops are short).
+std::optional<std::vector<int>> matchPoints(const std::vector<Vec3>& from, const std::vector<Vec3>& to, double tolerance) {
+  if (from.size() != to.size()) return std::nullopt;
+  std::vector<int> out;
+  std::vector<uint8_t> taken(to.size(), 0);
+  for (const Vec3& x : from) {
+    std::size_t best = 0;
+    double nearest = INFINITY;
+    for (std::size_t k = 0; k < to.size(); ++k) {
+      const double d = (to[k] - x).norm();
+      if (d < nearest) nearest = d, best = k;
+    }
+    if (!(nearest <= tolerance) || taken[best]) return std::nullopt;
+    taken[best] = 1;
+    out.push_back(static_cast<int>(best));
+  }
+  return out;
+}
+
+}  // namespace
+
+CommonMesh buildCommonMesh(const Alignment& al, const SphereParameterization& pa, const SphereParameterization& pb,
+                           const CommonMeshOptions& options, const ProgressFn& progress) {
+  options.validate();
+  const auto started = std::chrono::steady_clock::now();
+  const MajorPairs& major = al.major;
+  const int P = static_cast<int>(al.pairs.size());
+  if (P != int(major.pairs.size())) throw InputError("remesh: the alignment's pairs do not match its major pairs");
+  const double toleranceA = 1e-9 * diagonal(pa.mesh), toleranceB = 1e-9 * diagonal(pb.mesh);
+  CommonMesh out;
+  const Vec3 unset = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+
+  // The loops: each boundary's vertices, one common vertex for the child sphere's parent loop and
+  // the parent sphere's shield loop (the same points of A).
+  std::vector<std::unordered_map<int, int>> globalOf(P);  // per pair: A's local vertex → common vertex
+  std::vector<std::vector<int>> children(P);
+  for (int c = 0; c < P; ++c) {
+    if (c == major.root) continue;
+    const int pp = major.pairs[c].parent;
+    children[pp].push_back(c);
+    const SegmentSphere& child = al.pairs[c].a.aligned;
+    const SegmentSphere& parent = al.pairs[pp].a.aligned;
+    const std::vector<int>& onChild = child.parentLoop;
+    const std::vector<int>& onParent = shieldFor(parent, major.pairs[c].segmentA).loop;
+    if (onChild.size() != onParent.size())
+      throw InvariantError("remesh: " + pairName(c) + "'s loop has " + std::to_string(onChild.size()) +
+                           " vertices on its sphere and " + std::to_string(onParent.size()) + " on its parent's");
+    const auto at = matchPoints(pointsOf(child.position, onChild), pointsOf(parent.position, onParent), toleranceA);
+    if (!at) throw InvariantError("remesh: " + pairName(c) + "'s loop vertices are not the same points of A on both spheres");
+    for (std::size_t i = 0; i < onChild.size(); ++i) {
+      const int g = static_cast<int>(out.positionA.size());
+      out.positionA.push_back(child.position[onChild[i]]);
+      out.positionB.push_back(unset);
+      globalOf[c][onChild[i]] = g;
+      globalOf[pp][onParent[(*at)[i]]] = g;
+    }
+  }
+
+  for (int p = 0; p < P; ++p) {
+    const SegmentSphere& A = al.pairs[p].a.aligned;
+    const SegmentSphere& B = al.pairs[p].b.aligned;
+    // B's loop vertices are A's.
+    std::vector<int> shared(B.sphere.size(), -1);
+    auto matchLoops = [&](const std::vector<int>& la, const std::vector<int>& lb) {
+      if (la.size() != lb.size())
+        throw InvariantError("remesh: on " + pairName(p) + "'s sphere a loop has " + std::to_string(la.size()) +
+                             " vertices in A and " + std::to_string(lb.size()) + " in B");
+      const auto at = matchPoints(pointsOf(B.sphere, lb), pointsOf(A.sphere, la), options.loopTolerance);
+      if (!at)
+        throw InvariantError("remesh: on " + pairName(p) + "'s sphere A's and B's loops do not coincide within " +
+                             std::to_string(options.loopTolerance) + " rad");
+      for (std::size_t i = 0; i < lb.size(); ++i) shared[lb[i]] = la[(*at)[i]];
+    };
+    if (p != major.root) matchLoops(A.parentLoop, B.parentLoop);
+    for (int c : children[p])
+      matchLoops(shieldFor(A, major.pairs[c].segmentA).loop, shieldFor(B, major.pairs[c].segmentB).loop);
+    std::vector<uint8_t> insert(B.triangles.size());
+    for (std::size_t f = 0; f < B.triangles.size(); ++f) insert[f] = B.triangleRole[f] == SegmentSphere::TriangleRole::Own;
+    const SphereOverlay ov = overlaySpheres({A.sphere, A.triangles}, {B.sphere, B.triangles}, insert, shared, options.overlay);
+    out.crossings += ov.crossings;
+    out.flips += ov.flips;
+
+    std::vector<int> common(ov.positions.size(), -1);
+    for (std::size_t f = 0; f < ov.triangles.size(); ++f) {
+      const int ta = ov.triangleA[f], tb = ov.triangleB[f];
+      const bool own = A.triangleRole[ta] == SegmentSphere::TriangleRole::Own;
+      if (own != (tb >= 0))
+        throw InvariantError("remesh: on " + pairName(p) + "'s sphere B's own triangles do not cover exactly A's own region");
+      if (!own) continue;
+      const auto& triA = A.triangles[ta];
+      const auto& triB = B.triangles[tb];
+      const auto& srcA = pa.mesh.triangles[A.triangleSource[ta]];
+      const auto& srcB = pb.mesh.triangles[B.triangleSource[tb]];
+      std::array<int, 3> tri;
+      for (int k = 0; k < 3; ++k) {
+        const int v = ov.triangles[f][k];
+        const Vec3& x = ov.positions[v];
+        const Vec3 wa = sphereBarycentric(x, A.sphere[triA[0]], A.sphere[triA[1]], A.sphere[triA[2]]);
+        const Vec3 wb = sphereBarycentric(x, B.sphere[triB[0]], B.sphere[triB[1]], B.sphere[triB[2]]);
+        const Vec3 onA = ov.vertexA[v] >= 0 ? A.position[ov.vertexA[v]]
+                                            : Vec3(wa[0] * A.position[triA[0]] + wa[1] * A.position[triA[1]] +
+                                                   wa[2] * A.position[triA[2]]);
+        const Vec3 onB = ov.vertexB[v] >= 0 ? B.position[ov.vertexB[v]]
+                                            : Vec3(wb[0] * B.position[triB[0]] + wb[1] * B.position[triB[1]] +
+                                                   wb[2] * B.position[triB[2]]);
+        out.cornerA.push_back({A.triangleSource[ta], planarBarycentric(onA, pa.mesh.positions[srcA[0]],
+                                                                       pa.mesh.positions[srcA[1]], pa.mesh.positions[srcA[2]])});
+        out.cornerB.push_back({B.triangleSource[tb], planarBarycentric(onB, pb.mesh.positions[srcB[0]],
+                                                                       pb.mesh.positions[srcB[1]], pb.mesh.positions[srcB[2]])});
+        if (common[v] < 0) {
+          const auto loop = ov.vertexA[v] >= 0 ? globalOf[p].find(ov.vertexA[v]) : globalOf[p].end();
+          if (loop != globalOf[p].end()) {
+            const int g = common[v] = loop->second;
+            if (std::isnan(out.positionB[g][0])) out.positionB[g] = onB;
+            else if (!((out.positionB[g] - onB).norm() <= toleranceB))
+              throw InvariantError("remesh: a loop vertex of " + pairName(p) + " is not one point of B on both spheres");
+          } else {
+            common[v] = static_cast<int>(out.positionA.size());
+            out.positionA.push_back(onA);
+            out.positionB.push_back(onB);
+          }
+        }
+        tri[k] = common[v];
+      }
+      out.triangles.push_back(tri);
+      out.trianglePair.push_back(p);
+    }
+    report(progress, "remesh", double(p + 1) / double(P));
+  }
+  for (const Vec3& x : out.positionB)
+    if (std::isnan(x[0])) throw InvariantError("remesh: a loop vertex is on no sphere's own triangles");
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return out;
+}
+
+CommonSide commonSide(const CommonMesh& mesh, Side side, const SphereParameterization& p) {
+  const std::vector<Vec3>& positions = side == Side::A ? mesh.positionA : mesh.positionB;
+  const std::vector<SurfacePoint>& corners = side == Side::A ? mesh.cornerA : mesh.cornerB;
+  const Mesh& from = p.mesh;
+  CommonSide out;
+  Mesh& m = out.mesh;
+  m.positions = positions;
+  m.triangles = mesh.triangles;
+  const std::size_t T = mesh.triangles.size();
+  m.triangleMaterial.resize(T);
+  if (from.hasNormals()) m.cornerNormals.resize(3 * T);
+  if (from.hasUVs()) m.cornerUVs.resize(3 * T);
+  if (from.hasColors()) m.cornerColors.resize(3 * T);
+  std::vector<int> firstCorner(positions.size(), -1);
+  for (std::size_t c = 0; c < 3 * T; ++c) {
+    const SurfacePoint& at = corners[c];
+    const Vec3f w = at.weights.cast<float>();
+    const std::size_t base = 3 * std::size_t(at.triangle);
+    if (c % 3 == 0) m.triangleMaterial[c / 3] = from.triangleMaterial[at.triangle];
+    if (from.hasNormals()) {
+      const Vec3f n = w[0] * from.cornerNormals[base] + w[1] * from.cornerNormals[base + 1] + w[2] * from.cornerNormals[base + 2];
+      m.cornerNormals[c] = n.norm() > 0 ? Vec3f(n.normalized()) : from.cornerNormals[base];
+    }
+    if (from.hasUVs())
+      m.cornerUVs[c] = w[0] * from.cornerUVs[base] + w[1] * from.cornerUVs[base + 1] + w[2] * from.cornerUVs[base + 2];
+    if (from.hasColors())
+      m.cornerColors[c] = w[0] * from.cornerColors[base] + w[1] * from.cornerColors[base + 1] + w[2] * from.cornerColors[base + 2];
+    int& first = firstCorner[mesh.triangles[c / 3][c % 3]];
+    if (first < 0) first = static_cast<int>(c);
+  }
+  // Skin weights: the three rows blended, merged by joint.
+  std::vector<std::pair<int, float>> row;
+  for (std::size_t v = 0; v < positions.size(); ++v) {
+    row.clear();
+    if (firstCorner[v] >= 0) {
+      const SurfacePoint& at = corners[firstCorner[v]];
+      for (int k = 0; k < 3; ++k) {
+        const int source = from.triangles[at.triangle][k];
+        for (int i = p.skin.offsets[source]; i < p.skin.offsets[source + 1]; ++i) {
+          const float w = float(at.weights[k]) * p.skin.weights[i];
+          if (w <= 0) continue;
+          auto it = std::find_if(row.begin(), row.end(), [&](const auto& e) { return e.first == p.skin.joints[i]; });
+          if (it == row.end()) row.emplace_back(p.skin.joints[i], w);
+          else it->second += w;
+        }
+      }
+    }
+    std::sort(row.begin(), row.end(), [](const auto& x, const auto& y) {
+      return x.second != y.second ? x.second > y.second : x.first < y.first;
+    });
+    float total = 0;
+    for (const auto& e : row) total += e.second;
+    for (const auto& e : row) {
+      out.skin.joints.push_back(e.first);
+      out.skin.weights.push_back(total > 0 ? e.second / total : 0);
+    }
+    out.skin.offsets.push_back(static_cast<int>(out.skin.joints.size()));
+  }
+  return out;
+}
+
+TopologyReport commonMeshTopology(const CommonMesh& mesh) {
+  return analyzeTopology(static_cast<int>(mesh.positionA.size()), mesh.triangles);
+}
+
+}  // namespace sm

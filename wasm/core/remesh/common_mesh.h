@@ -1,0 +1,86 @@
+// Stage 5: the compatible remesh (reference §6.3; METHOD.md §5).
+//
+// Per major pair, A's and B's aligned spheres are overlaid (sphere_overlay.h) over their own
+// triangles: after the exact alignment the boundary loops coincide vertex for vertex, so B's loop
+// vertices are taken as A's and the loops are common polylines that nothing cuts. The spheres'
+// overlays are then stitched along those loops into one mesh — the child sphere's parent loop
+// and the parent sphere's shield loop are the same vertices of the character. Every common vertex
+// lies in one triangle of each character's mesh (for a corner, in the triangle its common
+// triangle came from): its place there, by barycentric weights, carries every attribute —
+// bind position, corner normal, UVs and material, skin weights.
+//
+// Exactness: the A side of a common triangle is a flat piece of one of A's triangles (the
+// central projection maps great arcs to straight segments), and every one of A's triangles is
+// covered: at u = 1 the common mesh is A's surface; the same for B at u = 0.
+//
+// Invariants (checked, InvariantError): on every sphere the overlay is bijective and B's own
+// triangles cover exactly A's own region; the loops match vertex for vertex (within
+// CommonMeshOptions::loopTolerance on the sphere) on both spheres they bound; the common mesh is
+// closed, manifold and genus 0 (commonMeshTopology).
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "align/hierarchical_alignment.h"
+#include "mesh/topology.h"
+#include "remesh/sphere_overlay.h"
+
+namespace sm {
+
+/// A point of one character's surface: in triangle `triangle` of its parameterization mesh
+/// (SphereParameterization::mesh), at barycentric `weights` of that triangle's corners.
+struct SurfacePoint {
+  int triangle = -1;
+  Vec3 weights = Vec3::Zero();
+};
+
+struct CommonMesh {
+  std::vector<std::array<int, 3>> triangles;  // counter-clockwise from outside
+  std::vector<Vec3> positionA, positionB;     // per vertex, each character's bind space
+  /// Per corner (3·t + k): where it lies on A's and on B's surface (the corner's triangle there,
+  /// so that corner attributes — normals, UVs — come from the side of a seam it is on).
+  std::vector<SurfacePoint> cornerA, cornerB;
+  std::vector<int> trianglePair;  // per triangle: the major pair (MajorPairs::pairs index) of its sphere
+  int crossings = 0;              // overlay vertices where an edge of B crosses an edge of A
+  int flips = 0;                  // overlay edges on neither mesh flipped out of B's edges' way
+  int inverted = 0;               // overlay triangles not counter-clockwise on their sphere (0: checked)
+  double seconds = 0;
+};
+
+struct CommonMeshOptions {
+  SphereOverlayOptions overlay;
+  /// Two loop vertices closer than this on a sphere (rad) are one; alignment leaves them 1e-9
+  /// apart at most (its invariant).
+  double loopTolerance = 1e-9;
+  /// Throws InputError naming the first option out of range.
+  void validate() const;
+};
+
+/// The common mesh of an alignment of `pa` (A's parameterization) and `pb` (B's). Progress:
+/// stage "remesh", fraction of pairs. Throws InvariantError if an invariant above breaks.
+/// Cost: O(V + F + crossings) walking steps per sphere.
+CommonMesh buildCommonMesh(const Alignment& alignment, const SphereParameterization& pa,
+                           const SphereParameterization& pb, const CommonMeshOptions& options = {},
+                           const ProgressFn& progress = {});
+
+/// One side of the common mesh as that character's mesh: its bind positions; per corner the
+/// normal (re-normalized), UVs and colour interpolated in the character's triangle where the
+/// corner lies, and that triangle's material; per vertex the skin weights interpolated at its first
+/// corner (every influence kept, sorted by decreasing weight, summing to 1).
+struct CommonSide {
+  Mesh mesh;
+  SkinWeights skin;
+};
+enum class Side { A, B };
+/// `p` is that side's parameterization (its mesh carries the attributes). Cost: O(F).
+CommonSide commonSide(const CommonMesh& mesh, Side side, const SphereParameterization& p);
+
+/// The topology of the common mesh (one closed, manifold, genus-0 piece is expected).
+TopologyReport commonMeshTopology(const CommonMesh& mesh);
+
+/// Barycentric weights of the point of triangle (a, b, c) nearest to p's projection on its plane,
+/// clamped to the triangle. Cost: O(1).
+Vec3 planarBarycentric(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
+
+}  // namespace sm

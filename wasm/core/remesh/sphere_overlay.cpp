@@ -1,0 +1,406 @@
+#include "remesh/sphere_overlay.h"
+
+#include <cmath>
+#include <string>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "common/error.h"
+#include "mesh/predicates.h"
+
+namespace sm {
+
+void SphereOverlayOptions::validate() const {
+  if (!(snap > 0 && snap < 1e-3)) throw InputError("overlay snap must be in (0, 1e-3) rad");
+  if (maxVertices < 4) throw InputError("overlay maxVertices must be at least 4");
+}
+
+Vec3 sphereBarycentric(const Vec3& x, const Vec3& p, const Vec3& q, const Vec3& r) {
+  Vec3 w(x.dot(q.cross(r)), p.dot(x.cross(r)), p.dot(q.cross(x)));
+  w = w.cwiseMax(0.0);
+  const double sum = w.sum();
+  return sum > 0 ? Vec3(w / sum) : Vec3(1.0 / 3, 1.0 / 3, 1.0 / 3);
+}
+
+namespace {
+
+std::uint64_t edgeKey(int u, int v) {
+  if (u > v) std::swap(u, v);
+  return (std::uint64_t(std::uint32_t(u)) << 32) | std::uint32_t(v);
+}
+
+// A closed triangulation of the sphere with triangle adjacency, refined in place.
+class Refinement {
+ public:
+  std::vector<Vec3> x;
+  std::vector<int> va, vb;
+  std::vector<std::array<int, 3>> t;
+  std::vector<int> ta;
+
+  explicit Refinement(const SphereMeshView& a) {
+    x.assign(a.positions.begin(), a.positions.end());
+    va.resize(x.size());
+    for (std::size_t v = 0; v < x.size(); ++v) va[v] = static_cast<int>(v);
+    vb.assign(x.size(), -1);
+    vt.assign(x.size(), -1);
+    t.assign(a.triangles.begin(), a.triangles.end());
+    n.assign(t.size(), {-1, -1, -1});
+    ta.resize(t.size());
+    std::unordered_map<std::uint64_t, std::pair<int, int>> open;  // directed (u, v) → (triangle, edge)
+    auto directed = [](int u, int v) { return (std::uint64_t(std::uint32_t(u)) << 32) | std::uint32_t(v); };
+    for (std::size_t f = 0; f < t.size(); ++f) {
+      ta[f] = static_cast<int>(f);
+      for (int k = 0; k < 3; ++k) {
+        const int u = t[f][k], v = t[f][(k + 1) % 3];
+        if (u < 0 || v < 0 || u >= int(x.size()) || v >= int(x.size()))
+          throw InputError("overlay: A's triangle " + std::to_string(f) + " has a vertex out of range");
+        vt[u] = static_cast<int>(f);
+        const auto back = open.find(directed(v, u));
+        if (back != open.end()) {
+          n[f][k] = back->second.first;
+          n[back->second.first][back->second.second] = static_cast<int>(f);
+          open.erase(back);
+        } else if (!open.emplace(directed(u, v), std::pair{int(f), k}).second) {
+          throw InvariantError("overlay: A's mesh has the edge " + std::to_string(u) + "-" + std::to_string(v) +
+                               " twice in one direction");
+        }
+      }
+    }
+    if (!open.empty()) throw InvariantError("overlay: A's mesh is not closed");
+  }
+
+  int addVertex(const Vec3& p) {
+    x.push_back(p);
+    va.push_back(-1);
+    vb.push_back(-1);
+    vt.push_back(-1);
+    return static_cast<int>(x.size()) - 1;
+  }
+
+  /// Corner k of f around which the triangles are listed counter-clockwise, for vertex v.
+  struct Corner {
+    int f, k;
+  };
+  /// The triangles around v, counter-clockwise (reused buffer).
+  const std::vector<Corner>& fan(int v) {
+    ring.clear();
+    const int start = vt[v];
+    int f = start;
+    do {
+      const int k = cornerOf(f, v);
+      ring.push_back({f, k});
+      f = n[f][(k + 2) % 3];
+      if (ring.size() > t.size()) throw InvariantError("overlay: the fan of a vertex does not close");
+    } while (f != start);
+    return ring;
+  }
+
+  /// The triangle containing unit p, by a visibility walk from `from`.
+  int locate(const Vec3& p, int from) const {
+    int f = from;
+    unsigned turn = 0;
+    for (std::size_t step = 0; step < 4 * t.size() + 16; ++step) {
+      bool moved = false;
+      for (int i = 0; i < 3 && !moved; ++i) {
+        const int k = int((i + turn) % 3);
+        if (orientSphere(x[t[f][k]], x[t[f][(k + 1) % 3]], p) < 0) {
+          f = n[f][k];
+          moved = true;
+        }
+      }
+      if (!moved) return f;
+      ++turn;
+    }
+    for (std::size_t g = 0; g < t.size(); ++g)  // the walk cycled (possible on a non-Delaunay mesh)
+      if (orientSphere(x[t[g][0]], x[t[g][1]], p) >= 0 && orientSphere(x[t[g][1]], x[t[g][2]], p) >= 0 &&
+          orientSphere(x[t[g][2]], x[t[g][0]], p) >= 0)
+        return static_cast<int>(g);
+    throw InvariantError("overlay: a point lies in no triangle of A's sphere");
+  }
+
+  /// New vertex v inside f: f becomes three triangles.
+  void splitTriangle(int f, int v) {
+    const auto [a, b, c] = t[f];
+    const auto [nab, nbc, nca] = n[f];
+    const int f1 = static_cast<int>(t.size()), f2 = f1 + 1;
+    set(f, {a, b, v}, {nab, f1, f2}, ta[f]);
+    push({b, c, v}, {nbc, f2, f}, ta[f]);
+    push({c, a, v}, {nca, f, f1}, ta[f]);
+    repoint(nbc, c, b, f1);
+    repoint(nca, a, c, f2);
+    vt[v] = f, vt[a] = f, vt[b] = f, vt[c] = f1;
+  }
+
+  /// New vertex v on edge k of f (from corner k to k + 1): both triangles of the edge split in two.
+  void splitEdge(int f, int k, int v) {
+    const Quad e = quad(f, k);
+    const int f1 = static_cast<int>(t.size()), s1 = f1 + 1;
+    const int af = ta[f], as = ta[e.s];
+    set(f, {e.p, v, e.r}, {s1, f1, e.nrp}, af);
+    push({v, e.q, e.r}, {e.s, e.nqr, f}, af);
+    set(e.s, {e.q, v, e.w}, {f1, s1, e.nwq}, as);
+    push({v, e.p, e.w}, {f, e.npw, e.s}, as);
+    repoint(e.nqr, e.r, e.q, f1);
+    repoint(e.npw, e.w, e.p, s1);
+    vt[v] = f, vt[e.p] = f, vt[e.r] = f, vt[e.q] = f1, vt[e.w] = e.s;
+  }
+
+  /// Edge k of f (from corner k to k + 1) replaced by the other diagonal of its two triangles,
+  /// from f's third corner r. Both triangles take the far one's A triangle: the same one when
+  /// the edge is on neither mesh, and the right one when r lies on an A edge within rounding.
+  void flip(int f, int k) {
+    const Quad e = quad(f, k);
+    const int as = ta[e.s];
+    set(f, {e.r, e.p, e.w}, {e.nrp, e.npw, e.s}, as);
+    set(e.s, {e.r, e.w, e.q}, {f, e.nwq, e.nqr}, as);
+    repoint(e.npw, e.w, e.p, f);
+    repoint(e.nqr, e.r, e.q, e.s);
+    vt[e.r] = f, vt[e.p] = f, vt[e.w] = f, vt[e.q] = e.s;
+  }
+
+  int neighbour(int f, int k) const { return n[f][k]; }
+  /// The corner across edge k of f, in the neighbouring triangle.
+  int opposite(int f, int k) const { return quad(f, k).w; }
+  /// Whether edge k of f lies inside one A triangle (so on no A edge).
+  bool virtualEdge(int f, int k) const { return ta[f] == ta[n[f][k]]; }
+
+  int edgeOf(int f, int u, int v) const {
+    for (int k = 0; k < 3; ++k)
+      if (t[f][k] == u && t[f][(k + 1) % 3] == v) return k;
+    throw InvariantError("overlay: adjacency lost an edge");
+  }
+
+ private:
+  std::vector<std::array<int, 3>> n;  // n[f][k]: the triangle across edge (t[f][k], t[f][k + 1])
+  std::vector<int> vt;                // one triangle per vertex
+  std::vector<Corner> ring;
+
+  // The two triangles of edge k of f: f = (p, q, r), its neighbour s = (q, p, w), and the
+  // triangles across their other edges.
+  struct Quad {
+    int p, q, r, s, w, nqr, nrp, npw, nwq;
+  };
+  Quad quad(int f, int k) const {
+    Quad e;
+    e.p = t[f][k], e.q = t[f][(k + 1) % 3], e.r = t[f][(k + 2) % 3];
+    e.nqr = n[f][(k + 1) % 3], e.nrp = n[f][(k + 2) % 3];
+    e.s = n[f][k];
+    const int j = edgeOf(e.s, e.q, e.p);
+    e.w = t[e.s][(j + 2) % 3];
+    e.npw = n[e.s][(j + 1) % 3], e.nwq = n[e.s][(j + 2) % 3];
+    return e;
+  }
+  int cornerOf(int f, int v) const {
+    for (int k = 0; k < 3; ++k)
+      if (t[f][k] == v) return k;
+    throw InvariantError("overlay: a vertex lost its triangle");
+  }
+  void set(int f, std::array<int, 3> v, std::array<int, 3> nb, int a) {
+    t[f] = v;
+    n[f] = nb;
+    ta[f] = a;
+  }
+  void push(std::array<int, 3> v, std::array<int, 3> nb, int a) {
+    t.push_back(v);
+    n.push_back(nb);
+    ta.push_back(a);
+  }
+  // In triangle g, the edge u → v now borders `to`.
+  void repoint(int g, int u, int v, int to) { n[g][edgeOf(g, u, v)] = to; }
+};
+
+}  // namespace
+
+SphereOverlay overlaySpheres(const SphereMeshView& a, const SphereMeshView& b, std::span<const uint8_t> insert,
+                             std::span<const int> shared, const SphereOverlayOptions& options) {
+  options.validate();
+  if (insert.size() != b.triangles.size()) throw InputError("overlay: one insert flag per B triangle is needed");
+  if (!shared.empty() && shared.size() != b.positions.size())
+    throw InputError("overlay: `shared` needs one entry per B vertex");
+  Refinement m(a);
+  const double snap = options.snap;
+  SphereOverlay out;
+
+  // B's vertices.
+  std::vector<int> at(b.positions.size(), -1);  // B vertex → refinement vertex
+  int hint = 0;
+  for (std::size_t bt = 0; bt < b.triangles.size(); ++bt) {
+    if (!insert[bt]) continue;
+    for (int bv : b.triangles[bt]) {
+      if (bv < 0 || bv >= int(b.positions.size()))
+        throw InputError("overlay: B's triangle " + std::to_string(bt) + " has a vertex out of range");
+      if (at[bv] >= 0) continue;
+      if (!shared.empty() && shared[bv] >= 0) {
+        if (shared[bv] >= int(a.positions.size())) throw InputError("overlay: a shared vertex is out of A's range");
+        at[bv] = shared[bv];
+        m.vb[shared[bv]] = bv;
+        continue;
+      }
+      const Vec3& p = b.positions[bv];
+      const int f = hint = m.locate(p, hint);
+      int onto = -1;
+      for (int k = 0; k < 3; ++k)
+        if ((m.x[m.t[f][k]] - p).norm() < snap) onto = m.t[f][k];
+      if (onto >= 0) {
+        if (m.vb[onto] >= 0)
+          throw InvariantError("overlay: B's vertices " + std::to_string(m.vb[onto]) + " and " + std::to_string(bv) +
+                               " are at one point");
+        m.vb[onto] = bv;
+        at[bv] = onto;
+        continue;
+      }
+      const int v = m.addVertex(p);
+      m.vb[v] = bv;
+      at[bv] = v;
+      int onEdge = -1;
+      for (int k = 0; k < 3; ++k) {
+        const Vec3 e = m.x[m.t[f][k]].cross(m.x[m.t[f][(k + 1) % 3]]);
+        if (std::abs(e.dot(p)) < snap * e.norm()) onEdge = k;
+      }
+      if (onEdge >= 0) m.splitEdge(f, onEdge, v);
+      else m.splitTriangle(f, v);
+    }
+  }
+
+  // B's edges, each traced from its lower end.
+  std::unordered_set<std::uint64_t> constrained;           // refinement edges on B's edges
+  std::unordered_map<std::uint64_t, std::vector<int>> chains;  // B edge → refinement vertices, from its lower B end
+  for (std::size_t bt = 0; bt < b.triangles.size(); ++bt) {
+    if (!insert[bt]) continue;
+    for (int k = 0; k < 3; ++k) {
+      int bu = b.triangles[bt][k], bw = b.triangles[bt][(k + 1) % 3];
+      if (bu > bw) std::swap(bu, bw);
+      std::vector<int>& chain = chains[edgeKey(bu, bw)];
+      if (!chain.empty()) continue;
+      const int u = at[bu], v = at[bw];
+      const Vec3 P = m.x[u], Q = m.x[v];
+      const Vec3 normal = P.cross(Q).normalized();
+      const Vec3 e2 = (Q - P.dot(Q) * P).normalized();
+      auto along = [&](const Vec3& y) { return std::atan2(y.dot(e2), y.dot(P)); };
+      const double end = along(Q);
+      chain.push_back(u);
+      int cur = u;
+      for (std::size_t guard = 0; cur != v; ++guard) {
+        if (guard > m.t.size())
+          throw InvariantError("overlay: the trace of B's edge " + std::to_string(bu) + "-" + std::to_string(bw) +
+                               " does not end");
+        const auto& ring = m.fan(cur);
+        bool direct = false;
+        for (const auto& c : ring) direct = direct || m.t[c.f][(c.k + 1) % 3] == v;
+        if (direct) {
+          chain.push_back(v);
+          break;
+        }
+        // What lies ahead: a vertex on the arc (within snap) in the forward direction τ, or
+        // the triangle whose sector at cur holds τ — with cur on the arc, that of the CCW
+        // triangle (cur, p, q) with p below the arc's plane and q above (in the tangent frame
+        // (τ, normal) at cur, whose cross product is the outward normal).
+        const Vec3 tau = normal.cross(m.x[cur]);
+        auto side = [&](int w) {
+          const double d = normal.dot(m.x[w]);
+          return d <= -snap ? -1 : d >= snap ? 1 : 0;
+        };
+        int ahead = -1, crossF = -1, crossK = -1;
+        double aheadDistance = INFINITY;
+        for (const auto& c : ring) {
+          const int p = m.t[c.f][(c.k + 1) % 3], q = m.t[c.f][(c.k + 2) % 3];
+          const int sp = side(p), sq = side(q);
+          if (sp == 0) {
+            const double d = (m.x[p] - m.x[cur]).dot(tau);
+            if (d > 0 && d < aheadDistance) aheadDistance = d, ahead = p;
+          }
+          if (sp < 0 && sq > 0) crossF = c.f, crossK = (c.k + 1) % 3;
+        }
+        if (ahead >= 0) {
+          chain.push_back(cur = ahead);
+        } else if (crossF >= 0) {
+          const int p = m.t[crossF][crossK], q = m.t[crossF][(crossK + 1) % 3];
+          const bool onB = constrained.count(edgeKey(p, q)) > 0;
+          if (onB)
+            throw InvariantError("overlay: B's edge " + std::to_string(bu) + "-" + std::to_string(bw) +
+                                 " crosses another of B's edges");
+          // An edge on neither mesh (left inside one A triangle by earlier splits) is flipped out
+          // of the way where its quadrilateral is convex, as a constrained triangulation inserts
+          // a segment: cutting it would make a vertex that neither mesh has, and every later trace
+          // through that A triangle would cut the new edges again.
+          if (m.virtualEdge(crossF, crossK)) {
+            const int w = m.opposite(crossF, crossK);
+            if (orientSphere(m.x[cur], m.x[p], m.x[w]) > 0 && orientSphere(m.x[cur], m.x[w], m.x[q]) > 0) {
+              m.flip(crossF, crossK);
+              ++out.flips;
+              continue;
+            }
+          }
+          Vec3 y = normal.cross(m.x[p].cross(m.x[q])).normalized();
+          if (y.dot(m.x[p] + m.x[q]) < 0) y = -y;
+          // A crossing next to an end of the edge is that end (no sliver pair beside it).
+          if ((y - m.x[p]).norm() < snap || (y - m.x[q]).norm() < snap) {
+            chain.push_back(cur = (y - m.x[p]).norm() < (y - m.x[q]).norm() ? p : q);
+            continue;
+          }
+          if ((y - m.x[cur]).norm() < snap) {  // cur is on the edge: no triangle there to cut
+            m.flip(crossF, crossK);
+            continue;
+          }
+          if (!(along(y) < end))
+            throw InvariantError("overlay: the trace of B's edge " + std::to_string(bu) + "-" + std::to_string(bw) +
+                                 " passed its end");
+          if (m.x.size() >= options.maxVertices)
+            throw InputError("overlay: the common refinement of one pair of spheres passes " +
+                             std::to_string(options.maxVertices) +
+                             " vertices (the two characters' spheres place their parts too differently: pair more joints)");
+          const int xv = m.addVertex(y);
+          m.splitEdge(crossF, crossK, xv);
+          ++out.crossings;
+          chain.push_back(cur = xv);
+        } else {
+          throw InvariantError("overlay: the trace of B's edge " + std::to_string(bu) + "-" + std::to_string(bw) +
+                               " found nothing ahead");
+        }
+      }
+      for (std::size_t i = 0; i + 1 < chain.size(); ++i) constrained.insert(edgeKey(chain[i], chain[i + 1]));
+    }
+  }
+
+  // Each inserted B triangle's region: flood from its first corner's side, up to the chains.
+  out.triangleB.assign(m.t.size(), -1);
+  std::vector<int> stack;
+  for (std::size_t bt = 0; bt < b.triangles.size(); ++bt) {
+    if (!insert[bt]) continue;
+    const int b0 = b.triangles[bt][0], b1 = b.triangles[bt][1];
+    const std::vector<int>& chain = chains[edgeKey(b0, b1)];
+    const int f0 = at[b0], next = b0 < b1 ? chain[1] : chain[chain.size() - 2];
+    int seed = -1;
+    for (const auto& c : m.fan(f0))
+      if (m.t[c.f][(c.k + 1) % 3] == next) seed = c.f;
+    SM_ASSERT(seed >= 0, "a chain's first edge is an edge of the refinement");
+    stack.assign(1, seed);
+    out.triangleB[seed] = static_cast<int>(bt);
+    while (!stack.empty()) {
+      const int f = stack.back();
+      stack.pop_back();
+      for (int k = 0; k < 3; ++k) {
+        if (constrained.count(edgeKey(m.t[f][k], m.t[f][(k + 1) % 3]))) continue;
+        const int g = m.neighbour(f, k);
+        if (out.triangleB[g] == int(bt)) continue;
+        if (out.triangleB[g] >= 0)
+          throw InvariantError("overlay: B's triangles " + std::to_string(out.triangleB[g]) + " and " +
+                               std::to_string(bt) + " overlap on A's sphere");
+        out.triangleB[g] = static_cast<int>(bt);
+        stack.push_back(g);
+      }
+    }
+  }
+
+  int inverted = 0;
+  for (const auto& tri : m.t) inverted += orientSphere(m.x[tri[0]], m.x[tri[1]], m.x[tri[2]]) <= 0;
+  if (inverted > 0) throw InvariantError("overlay: " + std::to_string(inverted) + " triangles are not counter-clockwise");
+  out.positions = std::move(m.x);
+  out.vertexA = std::move(m.va);
+  out.vertexB = std::move(m.vb);
+  out.triangles = std::move(m.t);
+  out.triangleA = std::move(m.ta);
+  return out;
+}
+
+}  // namespace sm
