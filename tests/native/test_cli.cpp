@@ -213,6 +213,9 @@ TEST(Cli, FailuresPrintOneErrorLineAndExitTwo) {
   expectError("align builtin:biped builtin:biped", "align needs A, B and --pairs P.json");
   expectError("align builtin:biped builtin:biped --pairs " + junk, "not valid JSON");
   expectError("align builtin:biped builtin:biped --pairs x.json --alpha high", "--alpha needs a number, not 'high'");
+  expectError("morph builtin:biped builtin:biped", "morph needs A, B and --pairs P.json");
+  expectError("morph builtin:biped builtin:biped --pairs " + junk + " -o out.glb", "not valid JSON");
+  expectError("morph builtin:biped --pairs x.json -o", "morph takes A, B, --pairs P.json");
   smtest::TinyGltfOptions o;
   o.skin = false;
   const std::string still = tempPath("still.gltf");

@@ -33,6 +33,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -93,6 +94,52 @@ sm::Pairing readPairing(const std::string& file, const sm::Character& a, const s
   const nlohmann::json text = nlohmann::json::parse(in, nullptr, false);
   if (text.is_discarded()) throw sm::InputError(file + ": not valid JSON");
   return sm::pairingFromJson(text, a.skeleton, b.skeleton);
+}
+
+// What `align` and `morph` share: A, B, --pairs P.json, --alpha X, --beta X, --piecewise, --json;
+// `own(i)` takes the command's own option at args[i] (advancing i past its value) or says no.
+struct AlignArguments {
+  std::string files[2], pairsFile;
+  bool json = false;
+  sm::AlignOptions options;
+};
+AlignArguments alignArguments(const std::vector<std::string>& args, const std::string& cmd, const std::string& ownUsage,
+                              const std::function<bool(std::size_t&)>& own) {
+  AlignArguments x;
+  int n = 0;
+  for (std::size_t i = 1; i < args.size(); ++i) {
+    if (args[i] == "--pairs" && i + 1 < args.size()) x.pairsFile = args[++i];
+    else if (args[i] == "--json") x.json = true;
+    else if (args[i] == "--piecewise") x.options.piecewise = true;
+    else if (args[i] == "--alpha" && i + 1 < args.size()) x.options.boneAxis.alpha = numberArgument(args[i], args[i + 1]), ++i;
+    else if (args[i] == "--beta" && i + 1 < args.size()) x.options.boneAxis.beta = numberArgument(args[i], args[i + 1]), ++i;
+    else if (own(i)) continue;
+    else if (n < 2 && args[i].rfind("-", 0) != 0) x.files[n++] = args[i];
+    else
+      throw UsageError(cmd + " takes A, B, --pairs P.json, --alpha X, --beta X, --piecewise, --json and " + ownUsage + " (" +
+                       std::string(kUsage) + ")");
+  }
+  if (n != 2 || x.pairsFile.empty()) throw UsageError(cmd + " needs A, B and --pairs P.json (" + std::string(kUsage) + ")");
+  return x;
+}
+
+// Stages 1–4 on the command line's two characters.
+struct AlignedCharacters {
+  sm::Character a, b;
+  sm::SphereParameterization pa, pb;
+  sm::Alignment alignment;
+};
+AlignedCharacters alignCharacters(const AlignArguments& x) {
+  AlignedCharacters r;
+  r.a = loadArgument(x.files[0]);
+  r.b = loadArgument(x.files[1]);
+  const sm::Pairing pairing = readPairing(x.pairsFile, r.a, r.b);
+  const sm::Segmentation segA = sm::segmentCharacter(r.a), segB = sm::segmentCharacter(r.b);
+  const sm::MajorPairs major = sm::validateMajorPairs(pairing, r.a, segA, r.b, segB);
+  r.pa = sm::parameterizeHierarchical(r.a, segA);
+  r.pb = sm::parameterizeHierarchical(r.b, segB);
+  r.alignment = sm::alignCharacters(r.pa, r.pb, major, x.options);
+  return r;
 }
 
 void printHuman(const nlohmann::json& s) {
@@ -163,29 +210,17 @@ int run(const std::vector<std::string>& args) {
     return 0;
   }
   if (cmd == "align") {
-    std::string files[2], pairsFile, spheres;
-    bool json = false;
-    sm::AlignOptions options;
-    int n = 0;
-    for (std::size_t i = 1; i < args.size(); ++i) {
-      if (args[i] == "--pairs" && i + 1 < args.size()) pairsFile = args[++i];
-      else if (args[i] == "--json") json = true;
-      else if (args[i] == "--piecewise") options.piecewise = true;
-      else if (args[i] == "--alpha" && i + 1 < args.size()) options.boneAxis.alpha = numberArgument(args[i], args[i + 1]), ++i;
-      else if (args[i] == "--beta" && i + 1 < args.size()) options.boneAxis.beta = numberArgument(args[i], args[i + 1]), ++i;
-      else if (args[i] == "--spheres" && i + 1 < args.size()) spheres = args[++i];
-      else if (n < 2 && args[i].rfind("--", 0) != 0) files[n++] = args[i];
-      else throw UsageError("align takes A, B, --pairs P.json, --alpha X, --beta X, --piecewise, --json and --spheres OUT.glb (" + std::string(kUsage) + ")");
-    }
-    if (n != 2 || pairsFile.empty()) throw UsageError("align needs A, B and --pairs P.json (" + std::string(kUsage) + ")");
-    const sm::Character a = loadArgument(files[0]);
-    const sm::Character b = loadArgument(files[1]);
-    const sm::Pairing pairing = readPairing(pairsFile, a, b);
-    const sm::Segmentation segA = sm::segmentCharacter(a), segB = sm::segmentCharacter(b);
-    const sm::MajorPairs major = sm::validateMajorPairs(pairing, a, segA, b, segB);
-    const sm::SphereParameterization pa = sm::parameterizeHierarchical(a, segA);
-    const sm::SphereParameterization pb = sm::parameterizeHierarchical(b, segB);
-    const sm::Alignment alignment = sm::alignCharacters(pa, pb, major, options);
+    std::string spheres;
+    const AlignArguments x = alignArguments(args, "align", "--spheres OUT.glb", [&](std::size_t& i) {
+      if (args[i] != "--spheres" || i + 1 >= args.size()) return false;
+      spheres = args[++i];
+      return true;
+    });
+    const bool json = x.json;
+    const sm::AlignOptions& options = x.options;
+    const AlignedCharacters r = alignCharacters(x);
+    const sm::Character &a = r.a, &b = r.b;
+    const sm::Alignment& alignment = r.alignment;
     const nlohmann::json j = sm::alignmentToJson(alignment, options, a.skeleton, b.skeleton);
     if (json) {
       std::cout << j.dump() << "\n";
@@ -203,30 +238,19 @@ int run(const std::vector<std::string>& args) {
     return 0;
   }
   if (cmd == "morph") {
-    std::string files[2], pairsFile, output;
-    bool json = false;
-    sm::AlignOptions options;
-    int n = 0;
-    for (std::size_t i = 1; i < args.size(); ++i) {
-      if (args[i] == "--pairs" && i + 1 < args.size()) pairsFile = args[++i];
-      else if (args[i] == "--json") json = true;
-      else if (args[i] == "--piecewise") options.piecewise = true;
-      else if (args[i] == "--alpha" && i + 1 < args.size()) options.boneAxis.alpha = numberArgument(args[i], args[i + 1]), ++i;
-      else if (args[i] == "--beta" && i + 1 < args.size()) options.boneAxis.beta = numberArgument(args[i], args[i + 1]), ++i;
-      else if (args[i] == "-o" && i + 1 < args.size()) output = args[++i];
-      else if (n < 2 && args[i].rfind("-", 0) != 0) files[n++] = args[i];
-      else throw UsageError("morph takes A, B, --pairs P.json, -o OUT.glb, --piecewise, --alpha X, --beta X and --json (" + std::string(kUsage) + ")");
-    }
-    if (n != 2 || pairsFile.empty()) throw UsageError("morph needs A, B and --pairs P.json (" + std::string(kUsage) + ")");
+    std::string output;
     const auto started = std::chrono::steady_clock::now();
-    const sm::Character a = loadArgument(files[0]);
-    const sm::Character b = loadArgument(files[1]);
-    const sm::Pairing pairing = readPairing(pairsFile, a, b);
-    const sm::Segmentation segA = sm::segmentCharacter(a), segB = sm::segmentCharacter(b);
-    const sm::MajorPairs major = sm::validateMajorPairs(pairing, a, segA, b, segB);
-    const sm::SphereParameterization pa = sm::parameterizeHierarchical(a, segA);
-    const sm::SphereParameterization pb = sm::parameterizeHierarchical(b, segB);
-    const sm::Alignment alignment = sm::alignCharacters(pa, pb, major, options);
+    const AlignArguments x = alignArguments(args, "morph", "-o OUT.glb", [&](std::size_t& i) {
+      if (args[i] != "-o" || i + 1 >= args.size()) return false;
+      output = args[++i];
+      return true;
+    });
+    const bool json = x.json;
+    const sm::AlignOptions& options = x.options;
+    const AlignedCharacters r = alignCharacters(x);
+    const sm::Character &a = r.a, &b = r.b;
+    const sm::SphereParameterization &pa = r.pa, &pb = r.pb;
+    const sm::Alignment& alignment = r.alignment;
     const sm::CommonMesh common = sm::buildCommonMesh(alignment, pa, pb);
     const sm::CommonMeshExactness exactness = sm::measureExactness(common, a, b);
     nlohmann::json j = sm::commonMeshToJson(common, exactness, static_cast<int>(alignment.pairs.size()));
