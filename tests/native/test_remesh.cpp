@@ -12,6 +12,8 @@
 #include "mesh/surface_distance.h"
 #include "mesh/topology.h"
 #include "remesh/common_mesh.h"
+#include "remesh/morph_metrics.h"
+#include "remesh/placement.h"
 #include "remesh/sphere_overlay.h"
 #include "sphere/spherical_geometry.h"
 #include "remesh_checks.h"
@@ -201,4 +203,60 @@ TEST(SurfaceDistance, ClosestPointsAndHausdorffDistanceWithHandValues) {
   const sm::SurfaceDistance d(square, cut1);
   EXPECT_NEAR(d.distance(sm::Vec3(3, 0.5, 0)), 2.0, 1e-15);  // far outside the grid
   EXPECT_NEAR(d.distance(sm::Vec3(0.5, 0.5, -1)), 1.0, 1e-15);
+}
+
+// Placement (item 3): a known similarity is recovered from five joints; two joints (a line) give
+// the shortest turn of B's line onto A's, with the scale and the midpoint matched.
+TEST(Placement, FitsAKnownSimilarityAndTurnsALineTheShortestWay) {
+  const sm::Mat3 r(Eigen::AngleAxisd(0.7, sm::Vec3(1, -2, 0.5).normalized()));
+  const sm::Vec3 t(0.3, -1, 2);
+  const std::vector<sm::Vec3> from = {{0, 0, 0}, {1, 0, 0}, {0, 2, 0}, {0, 0, 3}, {1, 1, 1}};
+  std::vector<sm::Vec3> to;
+  for (const sm::Vec3& p : from) to.push_back(1.5 * (r * p) + t);
+  const sm::Similarity s = sm::fitSimilarity(from, to);
+  EXPECT_NEAR((s.rotation - r).norm(), 0, 1e-12);
+  EXPECT_NEAR(s.scale, 1.5, 1e-12);
+  EXPECT_NEAR((s.translation - t).norm(), 0, 1e-12);
+  // A horizontal spine onto a vertical one, twice as long: a quarter turn about x.
+  const std::vector<sm::Vec3> spineB = {{0, 0, 0}, {0, 0, 1}}, spineA = {{5, 0, 0}, {5, 2, 0}};
+  const sm::Similarity line = sm::fitSimilarity(spineB, spineA);
+  EXPECT_NEAR(line.scale, 2, 1e-12);
+  EXPECT_NEAR((line.apply(spineB[0]) - spineA[0]).norm(), 0, 1e-12);
+  EXPECT_NEAR((line.apply(spineB[1]) - spineA[1]).norm(), 0, 1e-12);
+  EXPECT_NEAR(Eigen::AngleAxisd(line.rotation).angle(), std::numbers::pi / 2, 1e-12);
+  EXPECT_NEAR((line.rotation * sm::Vec3::UnitX() - sm::Vec3::UnitX()).norm(), 0, 1e-12);  // the axis of the turn
+  // One joint: a translation.
+  const sm::Similarity one = sm::fitSimilarity(std::vector<sm::Vec3>{{1, 1, 1}}, std::vector<sm::Vec3>{{0, 0, 3}});
+  EXPECT_TRUE(one.rotation.isIdentity());
+  EXPECT_EQ(one.translation, sm::Vec3(-1, -1, 2));
+}
+
+// Eq. 7.3 on hand values: 0 for a triangle moved rigidly, 1 − ¼ for one scaled by 2 (τ = 4, shape
+// 1), 1 − √(2/(2 + s²)) for a unit right triangle sheared by s (τ = 1); and the blended figures of
+// a morph between a mesh and itself, and of a triangle that turns over on the way.
+TEST(MorphMetrics, SizeShapeOfEquation73AndTheBlendedFigures) {
+  const sm::Vec3 a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
+  const sm::Mat3 r(Eigen::AngleAxisd(1.1, sm::Vec3(0.3, 1, 0.2).normalized()));
+  const sm::Vec3 t(2, 3, 4);
+  EXPECT_NEAR(sm::sizeShapeDistortion(a, b, c, r * a + t, r * b + t, r * c + t), 0, 1e-12);
+  EXPECT_NEAR(sm::sizeShapeDistortion(a, b, c, 2 * a, 2 * b, 2 * c), 0.75, 1e-12);
+  const double s = 0.5;
+  EXPECT_NEAR(sm::sizeShapeDistortion(a, b, c, a, b, c + sm::Vec3(s, 0, 0)), 1 - std::sqrt(2 / (2 + s * s)), 1e-12);
+  EXPECT_EQ(sm::sizeShapeDistortion(a, b, c, a, b, a), 1.0);  // degenerate
+  const TestSphere mesh = octaSphere(1);
+  const sm::MorphFigures same = sm::measureMorph(mesh.x, mesh.x, mesh.t);
+  EXPECT_EQ(same.u.size(), 11u);
+  EXPECT_EQ(same.measuredTriangles, int(mesh.t.size()));
+  EXPECT_NEAR(same.sizeShapeMeanU05, 0, 1e-12);
+  EXPECT_EQ(same.invertedMorphedMax, 0);
+  // A triangle turned half a turn in its plane, a little off: counter-clockwise at both ends,
+  // clockwise half way (its corner a passes the moving edge b–c).
+  const std::vector<sm::Vec3> endA = {{0, 1, 0}, {-1, 0, 0}, {1, 0, 0}}, endB = {{0.2, -1, 0}, {1, -0.1, 0}, {-1, 0, 0}};
+  const std::vector<std::array<int, 3>> one = {{0, 1, 2}};
+  const sm::MorphFigures turn = sm::measureMorph(endA, endB, one);
+  EXPECT_EQ(turn.inverted[5], 1);
+  EXPECT_EQ(turn.inverted.front(), 0);
+  EXPECT_EQ(turn.inverted.back(), 0);
+  EXPECT_EQ(turn.invertedMorphedMax, 1);
+  EXPECT_GT(turn.sizeShapeMax, 0.5);
 }

@@ -44,8 +44,18 @@ test('morph of the default pair: contract fields, an exact closed common mesh, a
   const glb = path.join(out, 'morph.glb');
   const j = JSON.parse(execFileSync(cli, ['morph', 'builtin:biped', 'builtin:quadruped', '--pairs', pairs, '-o', glb, '--json'],
     { encoding: 'utf8' }));
-  for (const field of ['common_vertices', 'common_triangles', 'hausdorff_a', 'hausdorff_b', 'inverted', 'seconds'])
+  for (const field of ['common_vertices', 'common_triangles', 'hausdorff_a', 'hausdorff_b', 'inverted', 'size_shape_mean_u05',
+    'size_shape_max', 'inverted_morphed_max', 'seconds'])
     assert.ok(field in j, `JSON has ${field}`);
+  // The morph's figures: 0 at both ends, some distortion half way, the mean at ½ at most the peak.
+  assert.equal(j.size_shape_by_u.length, 11);
+  assert.equal(j.size_shape_by_u[0], 0);
+  assert.equal(j.size_shape_by_u[10], 0);
+  assert.ok(j.size_shape_mean_u05 > 0 && j.size_shape_mean_u05 < 1);
+  assert.ok(j.size_shape_mean_u05 <= j.size_shape_max);
+  assert.equal(j.inverted_by_u[0], 0);
+  assert.equal(j.inverted_by_u[10], 0);
+  assert.ok(j.placement.scale > 0);
   assert.equal(j.mode, 'hierarchical');
   assert.equal(j.major_spheres, 2);
   assert.equal(j.inverted, 0);
@@ -63,6 +73,8 @@ test('morph of the default pair: contract fields, an exact closed common mesh, a
   assert.equal(ours.morph_version, 1);
   assert.equal(ours.common_vertices, j.common_vertices);
   assert.equal(ours.common_triangles, j.common_triangles);
+  assert.equal(ours.b_scale, j.placement.scale);
+  assert.ok(Math.abs(Math.hypot(ours.b_rotation_x, ours.b_rotation_y, ours.b_rotation_z, ours.b_rotation_w) - 1) < 1e-9);
 
   // A's side: one skinned mesh on the biped's skeleton with its clip; every common vertex and
   // triangle is there, and B's attributes ride on the same vertices.

@@ -5,7 +5,7 @@
 namespace sm {
 
 std::vector<uint8_t> morphGlb(const CommonMesh& mesh, const Character& a, const SphereParameterization& pa,
-                              const Character& b, const SphereParameterization& pb) {
+                              const Character& b, const SphereParameterization& pb, const Similarity& placement) {
   CommonSide sideA = commonSide(mesh, Side::A, pa);
   const CommonSide sideB = commonSide(mesh, Side::B, pb);
   Character out = a.copy();
@@ -74,6 +74,15 @@ std::vector<uint8_t> morphGlb(const CommonMesh& mesh, const Character& a, const 
   options.extras = {{"morph_version", 1.0},
                     {"common_vertices", double(mesh.positionA.size())},
                     {"common_triangles", double(mesh.triangles.size())}};
+  const Quat q(placement.rotation);
+  options.extras.insert(options.extras.end(), {{"b_scale", placement.scale},
+                                               {"b_rotation_x", q.x()},
+                                               {"b_rotation_y", q.y()},
+                                               {"b_rotation_z", q.z()},
+                                               {"b_rotation_w", q.w()},
+                                               {"b_translation_x", placement.translation.x()},
+                                               {"b_translation_y", placement.translation.y()},
+                                               {"b_translation_z", placement.translation.z()}});
   options.attachments.emplace_back("b_glb", saveGlb(b));
   return saveGlb(out, options);
 }

@@ -10,17 +10,20 @@
 //   reader can weld the corners the two sides split differently).
 // B's skeleton, clips, materials, textures and images are B itself, exported whole as GLB and
 // stored in one bufferView: asset.extras.spheremorph.b_glb is its index. asset.extras.spheremorph
-// also holds "morph_version" (1), "common_vertices" and "common_triangles".
+// also holds "morph_version" (1), "common_vertices", "common_triangles" and B's placement in A's
+// frame (remesh/placement.h): "b_scale", "b_rotation_x" … "b_rotation_w" (a unit quaternion),
+// "b_translation_x" … "b_translation_z" — placed B = scale · rotation · B + translation.
 #pragma once
 
 #include <cstdint>
 #include <vector>
 
 #include "remesh/common_mesh.h"
+#include "remesh/placement.h"
 
 namespace sm {
 
 std::vector<uint8_t> morphGlb(const CommonMesh& mesh, const Character& a, const SphereParameterization& pa,
-                              const Character& b, const SphereParameterization& pb);
+                              const Character& b, const SphereParameterization& pb, const Similarity& placement);
 
 }  // namespace sm

@@ -1,0 +1,65 @@
+#include "remesh/morph_metrics.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/error.h"
+#include "sphere/spherical_geometry.h"
+
+namespace sm {
+
+double sizeShapeDistortion(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& a2, const Vec3& b2, const Vec3& c2) {
+  const Eigen::Matrix2d w = planarEdges(a, b, c), m = planarEdges(a2, b2, c2);
+  const double dw = w.determinant();
+  if (!(std::abs(dw) > 0)) return 1;
+  const Eigen::Matrix2d t = m * w.inverse();
+  const double tau = t.determinant(), frob = t.squaredNorm();
+  if (!(tau > 0) || !(frob > 0)) return 1;
+  const double size = std::min(tau, 1 / tau), shape = 2 * tau / frob;
+  return 1 - size * std::sqrt(std::min(shape, 1.0));
+}
+
+MorphFigures measureMorph(std::span<const Vec3> a, std::span<const Vec3> b, std::span<const std::array<int, 3>> triangles) {
+  if (a.size() != b.size()) throw InputError("morph figures: the two sides differ in vertex count");
+  MorphFigures out;
+  Vec3 lo = Vec3::Constant(INFINITY), hi = Vec3::Constant(-INFINITY);
+  for (const Vec3& p : a) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  for (const Vec3& p : b) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  const double floor = 1e-14 * (a.empty() ? 1.0 : (hi - lo).squaredNorm());
+  std::vector<int> kept;
+  std::vector<Vec3> normalA, normalB;
+  for (std::size_t f = 0; f < triangles.size(); ++f) {
+    const auto& [i, j, k] = triangles[f];
+    const Vec3 na = (a[j] - a[i]).cross(a[k] - a[i]), nb = (b[j] - b[i]).cross(b[k] - b[i]);
+    if (!(na.norm() > 2 * floor) || !(nb.norm() > 2 * floor)) continue;
+    kept.push_back(static_cast<int>(f));
+    normalA.push_back(na.normalized());
+    normalB.push_back(nb.normalized());
+  }
+  out.measuredTriangles = static_cast<int>(kept.size());
+  std::vector<Vec3> x(a.size());
+  for (int step = 0; step <= 10; ++step) {
+    const double u = step / 10.0;
+    for (std::size_t v = 0; v < a.size(); ++v) x[v] = u * a[v] + (1 - u) * b[v];
+    double sum = 0;
+    int inverted = 0;
+    for (std::size_t n = 0; n < kept.size(); ++n) {
+      const auto& [i, j, k] = triangles[kept[n]];
+      const Vec3 nx = (x[j] - x[i]).cross(x[k] - x[i]);
+      inverted += nx.dot(u * normalA[n] + (1 - u) * normalB[n]) < 0;
+      if (step == 0 || step == 10) continue;  // ε is 0 at both ends
+      sum += u * sizeShapeDistortion(a[i], a[j], a[k], x[i], x[j], x[k]) +
+             (1 - u) * sizeShapeDistortion(b[i], b[j], b[k], x[i], x[j], x[k]);
+    }
+    const double mean = kept.empty() ? 0 : sum / double(kept.size());
+    out.u.push_back(u);
+    out.sizeShapeMean.push_back(mean);
+    out.inverted.push_back(inverted);
+    if (step == 5) out.sizeShapeMeanU05 = mean;
+    if (step > 0 && step < 10) out.sizeShapeMax = std::max(out.sizeShapeMax, mean);
+    out.invertedMorphedMax = std::max(out.invertedMorphedMax, inverted);
+  }
+  return out;
+}
+
+}  // namespace sm

@@ -1,0 +1,39 @@
+// The morph's figures (reference §7.2.3; issue 6, items 4–5), on the common mesh's bind pose:
+// v(u) = u·v_A + (1 − u)·v_B (Eq. 8.1) with B placed in A's frame (placement.h).
+//
+// Eq. 7.3: ε(t, t̄) = 1 − size(t, t̄)·√shape(t, t̄), Knupp's relative size and shape of the
+// triangle t̄ against the reference t: with T the 2×2 map between their edge matrices, each in
+// its own plane (so ε does not see rigid motions), τ = det T, size = min(τ, 1/τ),
+// shape = 2τ / |T|²_F (1 for a similarity). ε ∈ [0, 1): 0 where t̄ is t up to a similarity.
+// Blended as the reference does: ε_u = u·ε(t_A, t(u)) + (1 − u)·ε(t_B, t(u)), 0 at both ends.
+// A triangle is inverted at u when its normal turns against the blend of its two ends' unit
+// normals. Triangles degenerate at either end (area under 1e-14 of the squared diagonal, the
+// overlay's slivers at float precision) are left out of both.
+#pragma once
+
+#include <array>
+#include <span>
+#include <vector>
+
+#include "common/math.h"
+
+namespace sm {
+
+/// ε of Eq. 7.3 for t̄ = (a2, b2, c2) against t = (a, b, c); 1 if either is degenerate. Cost: O(1).
+double sizeShapeDistortion(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& a2, const Vec3& b2, const Vec3& c2);
+
+struct MorphFigures {
+  std::vector<double> u;              // 0, 0.1, …, 1
+  std::vector<double> sizeShapeMean;  // mean blended ε over the triangles, per u
+  std::vector<int> inverted;          // per u
+  double sizeShapeMeanU05 = 0;        // at u = 0.5
+  double sizeShapeMax = 0;            // the largest mean over u = 0.1 … 0.9
+  int invertedMorphedMax = 0;         // the most inverted triangles over u = 0 … 1
+  int measuredTriangles = 0;          // the triangles not degenerate at either end
+};
+
+/// Figures of the morph between the two sides `a` and `b` (B placed) of one triangle mesh.
+/// Cost: O(11 · F).
+MorphFigures measureMorph(std::span<const Vec3> a, std::span<const Vec3> b, std::span<const std::array<int, 3>> triangles);
+
+}  // namespace sm
