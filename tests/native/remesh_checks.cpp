@@ -10,16 +10,6 @@
 
 namespace smtest {
 
-namespace {
-
-double diagonal(const sm::Mesh& m) {
-  sm::Vec3 lo = m.positions[0], hi = m.positions[0];
-  for (const sm::Vec3& p : m.positions) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-  return (hi - lo).norm();
-}
-
-}  // namespace
-
 // Item 2's checks on one common mesh: one closed genus-0 piece; both sides are their characters'
 // surfaces (Hausdorff within 1e-5 of the diagonal); every corner's surface point is where its
 // vertex is.
@@ -32,7 +22,7 @@ void expectCommonMeshInvariants(const sm::CommonMesh& cm, const sm::Character& a
   EXPECT_EQ(cm.inverted, 0);
   ASSERT_EQ(cm.cornerA.size(), 3 * cm.triangles.size());
   ASSERT_EQ(cm.cornerB.size(), 3 * cm.triangles.size());
-  const double diagA = diagonal(a.mesh), diagB = diagonal(b.mesh);
+  const double diagA = sm::boundingBoxDiagonal(a.mesh.positions), diagB = sm::boundingBoxDiagonal(b.mesh.positions);
   const double hausdorffA = sm::hausdorffDistance(cm.positionA, cm.triangles, a.mesh.positions, a.mesh.triangles);
   const double hausdorffB = sm::hausdorffDistance(cm.positionB, cm.triangles, b.mesh.positions, b.mesh.triangles);
   EXPECT_LE(hausdorffA, 1e-5 * diagA);

@@ -12,6 +12,7 @@
 #include "mesh/surface_distance.h"
 #include "mesh/topology.h"
 #include "remesh/common_mesh.h"
+#include "remesh/common_simplify.h"
 #include "remesh/morph_metrics.h"
 #include "remesh/placement.h"
 #include "remesh/sphere_overlay.h"
@@ -183,6 +184,18 @@ TEST(CommonMesh, BuiltinBipedAndQuadrupedByRootsAndHeadsIsOneClosedMeshExactAtBo
   EXPECT_GE(cm.positionA.size(), pb.mesh.positions.size());
   EXPECT_GT(cm.crossings, 0);
   for (int p = 0; p < 2; ++p) EXPECT_GT(std::count(cm.trianglePair.begin(), cm.trianglePair.end(), p), 0);
+  // Item 2's optional simplification: both sides within 0.2 % of their diagonals, still one
+  // closed genus-0 piece (measured: 157 k → 45 k triangles, 0.10 % and 0.11 %).
+  sm::CommonMesh simple = cm;
+  const sm::SimplifyStats st = sm::simplifyCommonMesh(simple, pa, pb);
+  EXPECT_EQ(st.trianglesBefore, int(cm.triangles.size()));
+  EXPECT_EQ(st.trianglesAfter, int(simple.triangles.size()));
+  EXPECT_LT(st.trianglesAfter, st.trianglesBefore / 2);
+  EXPECT_GT(st.seamVertices, 0);
+  EXPECT_TRUE(sm::commonMeshTopology(simple).isSphere());
+  for (const auto& [side, mesh] : {std::pair{&simple.positionA, &r.a.mesh}, std::pair{&simple.positionB, &r.b.mesh}})
+    EXPECT_LE(sm::hausdorffDistance(*side, simple.triangles, mesh->positions, mesh->triangles),
+              0.002 * sm::boundingBoxDiagonal(mesh->positions));
 }
 
 // The exactness check's distance: hand values of the closest point in each region of a triangle,
@@ -259,4 +272,71 @@ TEST(MorphMetrics, SizeShapeOfEquation73AndTheBlendedFigures) {
   EXPECT_EQ(turn.inverted.back(), 0);
   EXPECT_EQ(turn.invertedMorphedMax, 1);
   EXPECT_GT(turn.sizeShapeMax, 0.5);
+}
+
+namespace {
+
+// A closed cube of side 1, each face cut into an n × n grid, as one side's parameterization mesh
+// (one joint, no attributes), scaled by `scale`.
+sm::SphereParameterization gridCube(int n, double scale) {
+  sm::SphereParameterization p;
+  std::map<std::array<long, 3>, int> index;
+  auto vertex = [&](const sm::Vec3& x) {
+    const std::array<long, 3> key = {std::lround(x.x() * 1e6), std::lround(x.y() * 1e6), std::lround(x.z() * 1e6)};
+    const auto [it, added] = index.emplace(key, int(p.mesh.positions.size()));
+    if (added) p.mesh.positions.push_back(scale * x);
+    return it->second;
+  };
+  for (int axis = 0; axis < 3; ++axis)
+    for (int side = 0; side < 2; ++side) {
+      const sm::Vec3 normal = (side ? 1.0 : -1.0) * sm::Vec3::Unit(axis);
+      const sm::Vec3 e1 = sm::Vec3::Unit((axis + 1) % 3), e2 = normal.cross(e1);
+      const sm::Vec3 centre = sm::Vec3::Constant(0.5) + 0.5 * normal;
+      auto at = [&](int i, int j) { return vertex(centre + (double(i) / n - 0.5) * e1 + (double(j) / n - 0.5) * e2); };
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+          p.mesh.triangles.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+          p.mesh.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+        }
+    }
+  p.mesh.triangleMaterial.assign(p.mesh.triangles.size(), 0);
+  for (std::size_t v = 0; v < p.mesh.positions.size(); ++v) {
+    p.skin.joints.push_back(0);
+    p.skin.weights.push_back(1);
+    p.skin.offsets.push_back(int(v) + 1);
+  }
+  return p;
+}
+
+}  // namespace
+
+// The simplification on a common mesh whose sides are two flat-faced cubes (B twice A's size):
+// every vertex inside a face or on an edge goes, the corners stay, the mesh stays one closed
+// genus-0 piece and both sides stay exactly the cubes.
+TEST(CommonSimplify, FlatFacesCollapseToTheCornersAndBothSidesStayExact) {
+  const sm::SphereParameterization pa = gridCube(6, 1), pb = gridCube(6, 2);
+  sm::CommonMesh cm;
+  cm.positionA = pa.mesh.positions;
+  cm.positionB = pb.mesh.positions;
+  cm.triangles = pa.mesh.triangles;
+  for (std::size_t t = 0; t < cm.triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      cm.cornerA.push_back({int(t), sm::Vec3::Unit(k)});
+      cm.cornerB.push_back({int(t), sm::Vec3::Unit(k)});
+    }
+  cm.trianglePair.assign(cm.triangles.size(), 0);
+  const sm::SimplifyStats st = sm::simplifyCommonMesh(cm, pa, pb);
+  EXPECT_EQ(st.trianglesBefore, 6 * 2 * 36);
+  EXPECT_EQ(st.seamVertices, 0);
+  EXPECT_LE(st.trianglesAfter, 24);  // about two per face
+  EXPECT_GE(st.verticesAfter, 8);    // the corners cannot go
+  EXPECT_TRUE(sm::commonMeshTopology(cm).isSphere());
+  EXPECT_LT(sm::hausdorffDistance(cm.positionA, cm.triangles, pa.mesh.positions, pa.mesh.triangles), 1e-12);
+  EXPECT_LT(sm::hausdorffDistance(cm.positionB, cm.triangles, pb.mesh.positions, pb.mesh.triangles), 1e-12);
+  for (std::size_t c = 0; c < cm.cornerA.size(); ++c) {
+    const auto& t = pa.mesh.triangles[cm.cornerA[c].triangle];
+    const sm::Vec3& w = cm.cornerA[c].weights;
+    const sm::Vec3 at = w[0] * pa.mesh.positions[t[0]] + w[1] * pa.mesh.positions[t[1]] + w[2] * pa.mesh.positions[t[2]];
+    EXPECT_LT((at - cm.positionA[cm.triangles[c / 3][c % 3]]).norm(), 1e-12);
+  }
 }

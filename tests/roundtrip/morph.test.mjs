@@ -119,3 +119,15 @@ test('morph of the default pair: contract fields, an exact closed common mesh, a
   }
   assert.ok(maxJoint < quadruped.joints);
 });
+
+test('morph --simplify: both sides within 0.2 % of their diagonals, the counts before and after', async () => {
+  const pairs = path.join(out, 'pairs-simplify.json');
+  writeFileSync(pairs, JSON.stringify({ pairs: [['Hips', 'Hips'], ['Head', 'Head']] }));
+  const j = JSON.parse(execFileSync(cli, ['morph', 'builtin:biped', 'builtin:quadruped', '--pairs', pairs, '--simplify', '--json'],
+    { encoding: 'utf8' }));
+  assert.ok(j.simplify.triangles_after < j.simplify.triangles_before / 2, JSON.stringify(j.simplify));
+  assert.equal(j.simplify.triangles_after, j.common_triangles);
+  assert.equal(j.simplify.vertices_after, j.common_vertices);
+  assert.ok(j.closed && j.manifold && j.genus === 0 && j.pieces === 1, JSON.stringify(j));
+  assert.ok(j.hausdorff_a <= 0.002 && j.hausdorff_b <= 0.002, `Hausdorff ${j.hausdorff_a}, ${j.hausdorff_b}`);
+});

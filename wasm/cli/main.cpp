@@ -10,7 +10,7 @@
 //                                            stages 3–4: merges the spheres of unpaired joints and
 //                                            aligns every pair (Alg. 6, or piece-wise); JSON figures,
 //                                            OUT.glb with nodes A:<joint>, B:<joint>
-//   spheremorph morph A B --pairs P.json [-o OUT.glb] [--piecewise] [--alpha X] [--beta X] [--json]
+//   spheremorph morph A B --pairs P.json [-o OUT.glb] [--simplify] [--piecewise] [--alpha X] [--beta X] [--json]
 //                                            stages 3–5: aligns, then the compatible remesh (the
 //                                            common mesh of both characters); JSON figures;
 //                                            OUT.glb: A's side, B's alongside (io/morph_glb.h)
@@ -35,12 +35,14 @@
 #include <fstream>
 #include <functional>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "align/align_json.h"
 #include "io/morph_glb.h"
 #include "remesh/common_mesh_json.h"
+#include "remesh/common_simplify.h"
 #include "remesh/morph_metrics.h"
 #include "remesh/placement.h"
 #include "bench.h"
@@ -61,7 +63,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: spheremorph inspect FILE [--json] | convert IN OUT.glb | suggest-pairs A B | "
-    "check-pairs A B --pairs P.json | align A B --pairs P.json [--alpha X] [--beta X] [--piecewise] [--json] [--spheres OUT.glb] | morph A B --pairs P.json [-o OUT.glb] [--piecewise] [--alpha X] [--beta X] [--json] | generate DIR | segment FILE [--json] [--glb OUT.glb] [--field dominant|sum] [--crease L] "
+    "check-pairs A B --pairs P.json | align A B --pairs P.json [--alpha X] [--beta X] [--piecewise] [--json] [--spheres OUT.glb] | morph A B --pairs P.json [-o OUT.glb] [--simplify] [--piecewise] [--alpha X] [--beta X] [--json] | generate DIR | segment FILE [--json] [--glb OUT.glb] [--field dominant|sum] [--crease L] "
     "[--smooth N] [--snap K] [--keep-share S] [--boundary mincut|levelset] [--epsilon E] [--cut-crease L] [--band N] [--crossing-radius R] | param FILE [--single-sphere] [--json] [--spheres OUT.glb] | "
     "bench [load|generate|segment|param] [FILE...]";
 
@@ -241,8 +243,10 @@ int run(const std::vector<std::string>& args) {
   }
   if (cmd == "morph") {
     std::string output;
+    bool simplify = false;
     const auto started = std::chrono::steady_clock::now();
-    const AlignArguments x = alignArguments(args, "morph", "-o OUT.glb", [&](std::size_t& i) {
+    const AlignArguments x = alignArguments(args, "morph", "-o OUT.glb and --simplify", [&](std::size_t& i) {
+      if (args[i] == "--simplify") return simplify = true;
       if (args[i] != "-o" || i + 1 >= args.size()) return false;
       output = args[++i];
       return true;
@@ -253,7 +257,9 @@ int run(const std::vector<std::string>& args) {
     const sm::Character &a = r.a, &b = r.b;
     const sm::SphereParameterization &pa = r.pa, &pb = r.pb;
     const sm::Alignment& alignment = r.alignment;
-    const sm::CommonMesh common = sm::buildCommonMesh(alignment, pa, pb);
+    sm::CommonMesh common = sm::buildCommonMesh(alignment, pa, pb);
+    std::optional<sm::SimplifyStats> simplified;
+    if (simplify) simplified = sm::simplifyCommonMesh(common, pa, pb);
     const sm::CommonMeshExactness exactness = sm::measureExactness(common, a, b);
     nlohmann::json j = sm::commonMeshToJson(common, exactness, static_cast<int>(alignment.pairs.size()));
     // The morph's figures, B placed in A's frame (issue 6, items 3-5).
@@ -272,6 +278,10 @@ int run(const std::vector<std::string>& args) {
                       {"rotation_angle", Eigen::AngleAxisd(place.rotation).angle()},
                       {"translation", {place.translation.x(), place.translation.y(), place.translation.z()}}};
     if (!output.empty()) sm::writeFileBytes(sm::morphGlb(common, a, pa, b, pb, place), output);
+    if (simplified)
+      j["simplify"] = {{"triangles_before", simplified->trianglesBefore}, {"triangles_after", simplified->trianglesAfter},
+                       {"vertices_before", simplified->verticesBefore}, {"vertices_after", simplified->verticesAfter},
+                       {"seam_vertices", simplified->seamVertices}, {"seconds", simplified->seconds}};
     j["mode"] = options.piecewise ? "piecewise" : "hierarchical";
     j["major_spheres"] = alignment.pairs.size();
     j["align_seconds"] = alignment.seconds;

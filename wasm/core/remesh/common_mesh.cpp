@@ -9,6 +9,7 @@
 #include <unordered_map>
 
 #include "common/error.h"
+#include "mesh/surface_distance.h"
 
 namespace sm {
 
@@ -36,12 +37,6 @@ const Shield& shieldFor(const SegmentSphere& s, int childSegment) {
   for (const Shield& shield : s.shields)
     if (shield.child == childSegment) return shield;
   throw InvariantError("remesh: a major child has no shield on its parent's sphere");
-}
-
-double diagonal(const Mesh& m) {
-  Vec3 lo = Vec3::Constant(INFINITY), hi = Vec3::Constant(-INFINITY);
-  for (const Vec3& p : m.positions) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-  return m.positions.empty() ? 1.0 : (hi - lo).norm();
 }
 
 std::string pairName(int p) { return "pair " + std::to_string(p); }
@@ -82,7 +77,7 @@ CommonMesh buildCommonMesh(const Alignment& al, const SphereParameterization& pa
   const MajorPairs& major = al.major;
   const int P = static_cast<int>(al.pairs.size());
   if (P != int(major.pairs.size())) throw InputError("remesh: the alignment's pairs do not match its major pairs");
-  const double toleranceA = 1e-9 * diagonal(pa.mesh), toleranceB = 1e-9 * diagonal(pb.mesh);
+  const double toleranceA = 1e-9 * boundingBoxDiagonal(pa.mesh.positions), toleranceB = 1e-9 * boundingBoxDiagonal(pb.mesh.positions);
   CommonMesh out;
   const Vec3 unset = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
 

@@ -4,21 +4,10 @@
 
 namespace sm {
 
-namespace {
-
-double diagonal(const Mesh& m) {
-  if (m.positions.empty()) return 0;
-  Vec3 lo = m.positions[0], hi = m.positions[0];
-  for (const Vec3& p : m.positions) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-  return (hi - lo).norm();
-}
-
-}  // namespace
-
 CommonMeshExactness measureExactness(const CommonMesh& mesh, const Character& a, const Character& b) {
   CommonMeshExactness e;
-  e.diagonalA = diagonal(a.mesh);
-  e.diagonalB = diagonal(b.mesh);
+  e.diagonalA = boundingBoxDiagonal(a.mesh.positions);
+  e.diagonalB = boundingBoxDiagonal(b.mesh.positions);
   const double da = hausdorffDistance(mesh.positionA, mesh.triangles, a.mesh.positions, a.mesh.triangles);
   const double db = hausdorffDistance(mesh.positionB, mesh.triangles, b.mesh.positions, b.mesh.triangles);
   e.hausdorffA = e.diagonalA > 0 ? da / e.diagonalA : da;
