@@ -7,6 +7,7 @@
 
 #include "mesh/surface_distance.h"
 #include "mesh/topology.h"
+#include "mesh/weld.h"
 
 namespace smtest {
 

@@ -11,6 +11,7 @@
 #include "mesh/predicates.h"
 #include "mesh/surface_distance.h"
 #include "mesh/topology.h"
+#include "mesh/weld.h"
 #include "remesh/common_mesh.h"
 #include "remesh/common_simplify.h"
 #include "remesh/morph_metrics.h"

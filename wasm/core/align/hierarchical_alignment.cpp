@@ -44,14 +44,6 @@ Vec3 boneAxis(const SegmentSphere& s) {
   return n.dot(centroid) > 0 ? Vec3(-n) : n;
 }
 
-int shieldIndex(const SegmentSphere& s, int childSegment) {
-  for (std::size_t k = 0; k < s.shields.size(); ++k)
-    if (s.shields[k].child == childSegment) return static_cast<int>(k);
-  throw InvariantError("alignment: a major child has no shield on its parent's merged sphere");
-}
-const Shield& shieldOf(const SegmentSphere& s, int childSegment) { return s.shields[shieldIndex(s, childSegment)]; }
-Shield& shieldOf(SegmentSphere& s, int childSegment) { return s.shields[shieldIndex(s, childSegment)]; }
-
 // Per vertex of child's parent loop (in order), the same vertex on the parent's shield loop.
 std::vector<int> loopOnParent(const SegmentSphere& child, const SegmentSphere& parent, const Shield& shield) {
   std::unordered_map<int, int> bySource;
@@ -305,7 +297,7 @@ void alignMerged(Alignment& out, const AlignOptions& options, const ProgressFn& 
     SegmentSphere* on[2] = {&ap.a.aligned, &ap.b.aligned};
     std::vector<Vec3> goal[2] = {std::vector<Vec3>(on[0]->shields.size()), std::vector<Vec3>(on[1]->shields.size())};
     for (int c : children[p]) {
-      const int k[2] = {shieldIndex(*on[0], segmentOf(c, 0)), shieldIndex(*on[1], segmentOf(c, 1))};
+      const int k[2] = {on[0]->shieldIndex(segmentOf(c, 0)), on[1]->shieldIndex(segmentOf(c, 1))};
       const Vec3 mid = on[0]->sphere[on[0]->shields[k[0]].representative] + on[1]->sphere[on[1]->shields[k[1]].representative];
       for (int side = 0; side < 2; ++side) goal[side][k[side]] = mid.normalized();
     }
@@ -319,8 +311,8 @@ void alignMerged(Alignment& out, const AlignOptions& options, const ProgressFn& 
     const SegmentSphere& B = ap.b.aligned;
     std::vector<Vec3> childA, childB;
     for (int c : children[p]) {
-      childA.push_back(A.sphere[shieldOf(A, segmentOf(c, 0)).representative]);
-      childB.push_back(B.sphere[shieldOf(B, segmentOf(c, 1)).representative]);
+      childA.push_back(A.sphere[A.shieldOf(segmentOf(c, 0)).representative]);
+      childB.push_back(B.sphere[B.shieldOf(segmentOf(c, 1)).representative]);
     }
     if (p == major.root) {
       const RootRotation r = rootRotation(childA, childB, options.rootRotation);
@@ -333,8 +325,8 @@ void alignMerged(Alignment& out, const AlignOptions& options, const ProgressFn& 
     const AlignedPair& pp = out.pairs[parent];
     const Vec3 a = boneAxis(A), b = boneAxis(B);
     axisA[p] = a;
-    const std::vector<int> onParentA = loopOnParent(A, pp.a.aligned, shieldOf(pp.a.aligned, segmentOf(p, 0)));
-    const std::vector<int> onParentB = loopOnParent(B, pp.b.aligned, shieldOf(pp.b.aligned, segmentOf(p, 1)));
+    const std::vector<int> onParentA = loopOnParent(A, pp.a.aligned, pp.a.aligned.shieldOf(segmentOf(p, 0)));
+    const std::vector<int> onParentB = loopOnParent(B, pp.b.aligned, pp.b.aligned.shieldOf(segmentOf(p, 1)));
     const std::vector<Vec3> loopA = positions(A.sphere, A.parentLoop, Mat3::Identity());
     const std::vector<Vec3> partnerA = positions(pp.a.aligned.sphere, onParentA, Mat3::Identity());
     const std::vector<Vec3> partnerB = positions(pp.b.aligned.sphere, onParentB, Mat3::Identity());  // (settled)
@@ -381,7 +373,7 @@ void alignMerged(Alignment& out, const AlignOptions& options, const ProgressFn& 
     std::vector<int> loop[2], onParent[2];
     for (int side = 0; side < 2; ++side) {
       loop[side] = child[side]->parentLoop;
-      onParent[side] = loopOnParent(*child[side], *above[side], shieldOf(*above[side], segmentOf(p, side)));
+      onParent[side] = loopOnParent(*child[side], *above[side], above[side]->shieldOf(segmentOf(p, side)));
     }
     const Vec3 axis = (axisA[p] + ap.b.rotation * boneAxis(ap.b.merged.sphere)).normalized();
     const std::vector<CommonLoopVertex> common =
@@ -403,8 +395,8 @@ void alignMerged(Alignment& out, const AlignOptions& options, const ProgressFn& 
     const int halfway = static_cast<int>(halfways.size());  // this boundary's: + level
     parentHalfway[p] = halfway + 1;
     halfways.emplace_back(side[0][0], side[0][1]);
-    halfways.emplace_back(side[1][0], side[1][1], above[0]->sphere[shieldOf(*above[0], segmentOf(p, 0)).representative],
-                          above[1]->sphere[shieldOf(*above[1], segmentOf(p, 1)).representative]);
+    halfways.emplace_back(side[1][0], side[1][1], above[0]->sphere[above[0]->shieldOf(segmentOf(p, 0)).representative],
+                          above[1]->sphere[above[1]->shieldOf(segmentOf(p, 1)).representative]);
     std::vector<Vec3> target[2];
     for (int level = 0; level < 2; ++level)
       for (std::size_t k = 0; k < common.size(); ++k) target[level].push_back(halfways[halfway + level].target(k, 0, 0.5));
@@ -413,7 +405,7 @@ void alignMerged(Alignment& out, const AlignOptions& options, const ProgressFn& 
     auto ownerOf = [&](int side, int level) -> AlignedSphere& { return sideOf(level == 0 ? ap : pp, side); };
     auto loopOf = [&](int side, int level) -> std::vector<int>& {
       SegmentSphere& s = ownerOf(side, level).aligned;
-      return level == 0 ? s.parentLoop : shieldOf(s, segmentOf(p, side)).loop;
+      return level == 0 ? s.parentLoop : s.shieldOf(segmentOf(p, side)).loop;
     };
     for (int side = 0; side < 2; ++side)
       for (int level = 0; level < 2; ++level) {
@@ -470,7 +462,7 @@ void alignMerged(Alignment& out, const AlignOptions& options, const ProgressFn& 
         for (std::size_t k = 0; k < E; ++k)
           for (double f : extra[k]) t.push_back({added[side][level][i++], halfway + level, int(k), f, level == 1});
         if (level == 1)  // the shield's representative copy, to the blend's centre
-          t.push_back({shieldOf(sideOf(pp, side).aligned, segmentOf(p, side)).representative, halfway + 1, -1, 0, true});
+          t.push_back({sideOf(pp, side).aligned.shieldOf(segmentOf(p, side)).representative, halfway + 1, -1, 0, true});
       }
   }
 
@@ -605,8 +597,8 @@ void alignMerged(Alignment& out, const AlignOptions& options, const ProgressFn& 
     const BoundaryGap onChild = boundaryGap(positions(ap.a.aligned.sphere, ap.a.aligned.parentLoop, Mat3::Identity()),
                                             positions(ap.b.aligned.sphere, ap.b.aligned.parentLoop, Mat3::Identity()));
     const BoundaryGap onParent =
-        boundaryGap(positions(pp.a.aligned.sphere, shieldOf(pp.a.aligned, segmentOf(p, 0)).loop, Mat3::Identity()),
-                    positions(pp.b.aligned.sphere, shieldOf(pp.b.aligned, segmentOf(p, 1)).loop, Mat3::Identity()));
+        boundaryGap(positions(pp.a.aligned.sphere, pp.a.aligned.shieldOf(segmentOf(p, 0)).loop, Mat3::Identity()),
+                    positions(pp.b.aligned.sphere, pp.b.aligned.shieldOf(segmentOf(p, 1)).loop, Mat3::Identity()));
     ap.boundaryGap = std::max(onChild.gap, onParent.gap);
     ap.boundaryOrderKept = onChild.sameOrder && onParent.sameOrder;
     out.boundaryGapMax = std::max(out.boundaryGapMax, ap.boundaryGap);

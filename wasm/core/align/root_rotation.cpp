@@ -54,8 +54,9 @@ Mat3 expRotation(const Vec3& omega) {
 // The nearest proper rotation, through a unit quaternion: products of steps drift off SO(3).
 Mat3 orthonormalized(const Mat3& r) { return Quat(r).normalized().toRotationMatrix(); }
 
-// Step 1: Wahba's problem by SVD of H = Σ b aᵀ. When H has rank <= 1, the minimal rotation taking
-// its leading left singular direction (B's side) onto the right one (A's side).
+}  // namespace
+
+// Step 1 (see the header).
 Mat3 chordRotation(std::span<const Vec3> a, std::span<const Vec3> b) {
   Mat3 h = Mat3::Zero();
   for (size_t j = 0; j < a.size(); ++j) h += b[j] * a[j].transpose();
@@ -69,7 +70,6 @@ Mat3 chordRotation(std::span<const Vec3> a, std::span<const Vec3> b) {
   return orthonormalized(v * d.asDiagonal() * u.transpose());
 }
 
-}  // namespace
 
 RootRotation rootRotation(std::span<const Vec3> a, std::span<const Vec3> b, const RootRotationOptions& options) {
   static const char* where = "root rotation (Eq. 6.1)";

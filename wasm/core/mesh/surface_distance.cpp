@@ -5,13 +5,6 @@
 
 namespace sm {
 
-double boundingBoxDiagonal(std::span<const Vec3> points) {
-  if (points.empty()) return 0;
-  Vec3 lo = points[0], hi = points[0];
-  for (const Vec3& p : points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-  return (hi - lo).norm();
-}
-
 // Ericson, Real-Time Collision Detection, §5.1.5: which Voronoi region of the triangle p is in.
 Vec3 closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
   const Vec3 ab = b - a, ac = c - a, ap = p - a;

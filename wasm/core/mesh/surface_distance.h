@@ -15,10 +15,6 @@
 
 namespace sm {
 
-/// The diagonal of the points' axis-aligned bounding box (0 for none): the scale of the
-/// exactness and simplification bounds. Cost: O(n).
-double boundingBoxDiagonal(std::span<const Vec3> points);
-
 /// The point of triangle (a, b, c) nearest to p. Cost: O(1).
 Vec3 closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
 

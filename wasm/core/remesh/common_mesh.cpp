@@ -7,9 +7,10 @@
 #include <optional>
 #include <string>
 #include <unordered_map>
+#include <utility>
 
 #include "common/error.h"
-#include "mesh/surface_distance.h"
+#include "mesh/weld.h"
 
 namespace sm {
 
@@ -31,12 +32,21 @@ Vec3 planarBarycentric(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& 
 
 namespace {
 
-using Shield = SegmentSphere::Shield;
-
-const Shield& shieldFor(const SegmentSphere& s, int childSegment) {
-  for (const Shield& shield : s.shields)
-    if (shield.child == childSegment) return shield;
-  throw InvariantError("remesh: a major child has no shield on its parent's sphere");
+// Where overlay point x, in local triangle `triangle` of one side's aligned sphere, lies on that
+// character: its bind position (that of the sphere's own vertex `vertex` when it is one, else by
+// the central-projection weights) and its place in the parameterization mesh's source triangle.
+std::pair<Vec3, SurfacePoint> onSide(const SegmentSphere& s, int triangle, int vertex, const Vec3& x, const Mesh& mesh) {
+  const auto& t = s.triangles[triangle];
+  Vec3 p;
+  if (vertex >= 0) {
+    p = s.position[vertex];
+  } else {
+    const Vec3 w = sphereBarycentric(x, s.sphere[t[0]], s.sphere[t[1]], s.sphere[t[2]]);
+    p = w[0] * s.position[t[0]] + w[1] * s.position[t[1]] + w[2] * s.position[t[2]];
+  }
+  const int source = s.triangleSource[triangle];
+  const auto& src = mesh.triangles[source];
+  return {p, {source, planarBarycentric(p, mesh.positions[src[0]], mesh.positions[src[1]], mesh.positions[src[2]])}};
 }
 
 std::string pairName(int p) { return "pair " + std::to_string(p); }
@@ -92,7 +102,7 @@ CommonMesh buildCommonMesh(const Alignment& al, const SphereParameterization& pa
     const SegmentSphere& child = al.pairs[c].a.aligned;
     const SegmentSphere& parent = al.pairs[pp].a.aligned;
     const std::vector<int>& onChild = child.parentLoop;
-    const std::vector<int>& onParent = shieldFor(parent, major.pairs[c].segmentA).loop;
+    const std::vector<int>& onParent = parent.shieldOf(major.pairs[c].segmentA).loop;
     if (onChild.size() != onParent.size())
       throw InvariantError("remesh: " + pairName(c) + "'s loop has " + std::to_string(onChild.size()) +
                            " vertices on its sphere and " + std::to_string(onParent.size()) + " on its parent's");
@@ -124,7 +134,7 @@ CommonMesh buildCommonMesh(const Alignment& al, const SphereParameterization& pa
     };
     if (p != major.root) matchLoops(A.parentLoop, B.parentLoop);
     for (int c : children[p])
-      matchLoops(shieldFor(A, major.pairs[c].segmentA).loop, shieldFor(B, major.pairs[c].segmentB).loop);
+      matchLoops(A.shieldOf(major.pairs[c].segmentA).loop, B.shieldOf(major.pairs[c].segmentB).loop);
     std::vector<uint8_t> insert(B.triangles.size());
     for (std::size_t f = 0; f < B.triangles.size(); ++f) insert[f] = B.triangleRole[f] == SegmentSphere::TriangleRole::Own;
     const SphereOverlay ov = overlaySpheres({A.sphere, A.triangles}, {B.sphere, B.triangles}, insert, shared, options.overlay);
@@ -138,26 +148,13 @@ CommonMesh buildCommonMesh(const Alignment& al, const SphereParameterization& pa
       if (own != (tb >= 0))
         throw InvariantError("remesh: on " + pairName(p) + "'s sphere B's own triangles do not cover exactly A's own region");
       if (!own) continue;
-      const auto& triA = A.triangles[ta];
-      const auto& triB = B.triangles[tb];
-      const auto& srcA = pa.mesh.triangles[A.triangleSource[ta]];
-      const auto& srcB = pb.mesh.triangles[B.triangleSource[tb]];
       std::array<int, 3> tri;
       for (int k = 0; k < 3; ++k) {
         const int v = ov.triangles[f][k];
-        const Vec3& x = ov.positions[v];
-        const Vec3 wa = sphereBarycentric(x, A.sphere[triA[0]], A.sphere[triA[1]], A.sphere[triA[2]]);
-        const Vec3 wb = sphereBarycentric(x, B.sphere[triB[0]], B.sphere[triB[1]], B.sphere[triB[2]]);
-        const Vec3 onA = ov.vertexA[v] >= 0 ? A.position[ov.vertexA[v]]
-                                            : Vec3(wa[0] * A.position[triA[0]] + wa[1] * A.position[triA[1]] +
-                                                   wa[2] * A.position[triA[2]]);
-        const Vec3 onB = ov.vertexB[v] >= 0 ? B.position[ov.vertexB[v]]
-                                            : Vec3(wb[0] * B.position[triB[0]] + wb[1] * B.position[triB[1]] +
-                                                   wb[2] * B.position[triB[2]]);
-        out.cornerA.push_back({A.triangleSource[ta], planarBarycentric(onA, pa.mesh.positions[srcA[0]],
-                                                                       pa.mesh.positions[srcA[1]], pa.mesh.positions[srcA[2]])});
-        out.cornerB.push_back({B.triangleSource[tb], planarBarycentric(onB, pb.mesh.positions[srcB[0]],
-                                                                       pb.mesh.positions[srcB[1]], pb.mesh.positions[srcB[2]])});
+        const auto [onA, atA] = onSide(A, ta, ov.vertexA[v], ov.positions[v], pa.mesh);
+        const auto [onB, atB] = onSide(B, tb, ov.vertexB[v], ov.positions[v], pb.mesh);
+        out.cornerA.push_back(atA);
+        out.cornerB.push_back(atB);
         if (common[v] < 0) {
           const auto loop = ov.vertexA[v] >= 0 ? globalOf[p].find(ov.vertexA[v]) : globalOf[p].end();
           if (loop != globalOf[p].end()) {

@@ -1,6 +1,7 @@
 #include "remesh/common_mesh_json.h"
 
 #include "mesh/surface_distance.h"
+#include "mesh/weld.h"
 
 namespace sm {
 

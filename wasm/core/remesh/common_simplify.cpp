@@ -6,7 +6,7 @@
 #include <queue>
 
 #include "common/error.h"
-#include "mesh/surface_distance.h"
+#include "mesh/weld.h"
 
 namespace sm {
 

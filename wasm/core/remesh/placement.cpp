@@ -3,8 +3,7 @@
 #include <cmath>
 #include <vector>
 
-#include <Eigen/SVD>
-
+#include "align/root_rotation.h"
 #include "common/error.h"
 
 namespace sm {
@@ -15,31 +14,25 @@ Similarity fitSimilarity(std::span<const Vec3> from, std::span<const Vec3> to) {
   Vec3 mf = Vec3::Zero(), mt = Vec3::Zero();
   for (std::size_t i = 0; i < from.size(); ++i) mf += from[i], mt += to[i];
   mf /= n, mt /= n;
-  Mat3 cov = Mat3::Zero();
+  std::vector<Vec3> f, t;  // about the centroids
   double varFrom = 0, varTo = 0;
   for (std::size_t i = 0; i < from.size(); ++i) {
-    cov += (to[i] - mt) * (from[i] - mf).transpose();
-    varFrom += (from[i] - mf).squaredNorm();
-    varTo += (to[i] - mt).squaredNorm();
+    f.push_back(from[i] - mf);
+    t.push_back(to[i] - mt);
+    varFrom += f.back().squaredNorm();
+    varTo += t.back().squaredNorm();
   }
   Similarity s;
   if (!(varFrom > 0) || !(varTo > 0)) {  // one point (or all at one point): a translation
     s.translation = mt - mf;
     return s;
   }
-  const Eigen::JacobiSVD<Mat3> svd(cov, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const Vec3 sigma = svd.singularValues();
-  if (sigma[1] <= 1e-9 * sigma[0]) {
-    // Collinear: the shortest turn of B's line onto A's (the direction that fits, cov's first pair).
-    const Vec3 a = svd.matrixV().col(0), b = svd.matrixU().col(0);  // B's direction, A's
-    s.rotation = Quat::FromTwoVectors(a, b).toRotationMatrix();
-    s.scale = sigma[0] / varFrom;
-  } else {
-    Mat3 d = Mat3::Identity();
-    if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) d(2, 2) = -1;
-    s.rotation = svd.matrixU() * d * svd.matrixV().transpose();
-    s.scale = (sigma.asDiagonal() * d).trace() / varFrom;
-  }
+  // The rotation of Wahba's problem (the shortest turn of the line when the joints are on one);
+  // then the least-squares scale for it (Umeyama's trace(DS) / σ²).
+  s.rotation = chordRotation(t, f);
+  double fit = 0;
+  for (std::size_t i = 0; i < f.size(); ++i) fit += t[i].dot(s.rotation * f[i]);
+  s.scale = fit / varFrom;
   s.translation = mt - s.scale * (s.rotation * mf);
   return s;
 }

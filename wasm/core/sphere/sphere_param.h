@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "character/character.h"
+#include "common/error.h"
 #include "sphere/progressive_mesh.h"
 
 namespace sm {
@@ -74,6 +75,16 @@ struct SegmentSphere {
   std::vector<int> baseVertices;
 
   SphereFigures figures;
+
+  /// Index into `shields` of child segment `childSegment`'s shield; InvariantError if it has none.
+  int shieldIndex(int childSegment) const {
+    for (std::size_t k = 0; k < shields.size(); ++k)
+      if (shields[k].child == childSegment) return static_cast<int>(k);
+    throw InvariantError("segment " + std::to_string(segment) + "'s sphere has no shield of child segment " +
+                         std::to_string(childSegment));
+  }
+  const Shield& shieldOf(int childSegment) const { return shields[shieldIndex(childSegment)]; }
+  Shield& shieldOf(int childSegment) { return shields[shieldIndex(childSegment)]; }
 
   /// Vertices that decimation may remove and the embedding may move: the segment's own and the
   /// children's representative copies (the parent loop and the cap stay fixed).
