@@ -4,6 +4,7 @@
 #include <emscripten/bind.h>
 #include <emscripten/val.h>
 
+#include <chrono>
 #include <exception>
 #include <limits>
 #include <optional>
@@ -14,9 +15,11 @@
 #include "align/hierarchical_alignment.h"
 #include "common/error.h"
 #include "io/gltf_load.h"
+#include "io/morph_glb.h"
 #include "io/summary.h"
 #include "pairing/major_pairs.h"
 #include "pairing/suggest_pairs.h"
+#include "remesh/morph.h"
 #include "segment/segment.h"
 #include "segment/segment_json.h"
 #include "sphere/parameterize.h"
@@ -220,32 +223,50 @@ class Core {
   /// previous result; a refused pairing answers as checkPairs does, with "pair". Progress: stages "merge A", "merge B", "align". Cost: that of the CLI.
   std::string align(const std::string& pairingJson, const std::string& optionsJson, const emscripten::val& progress) {
     return guarded([&] {
-      requireBoth();
-      for (const Slot* s : {&a_, &b_}) {
-        const std::string name = s == &a_ ? "A" : "B";
-        if (!s->segmentation) throw sm::InputError("character " + name + " is not segmented (segment it first)");
-        if (!s->param) throw sm::InputError("character " + name + " has no spheres (run Parameterize on " + name + " first)");
-        if (s->param->mode != sm::SphereParameterization::Mode::Hierarchical) {
-          throw sm::InputError("character " + name + " has a single sphere; alignment needs one sphere per segment (run Parameterize on " + name + ")");
-        }
-      }
       const sm::AlignOptions options = alignOptionsFromJson(optionsJson);
-      json j = json::parse(pairingJson, nullptr, false);
-      if (j.is_discarded()) throw sm::InputError("pairing is not valid JSON");
-      const sm::Character &a = *a_.character, &b = *b_.character;
-      std::optional<sm::MajorPairs> checked;
-      try {
-        const sm::Pairing p = sm::pairingFromJson(j, a.skeleton, b.skeleton);
-        checked = sm::validateMajorPairs(p, a, *a_.segmentation, b, *b_.segmentation);
-      } catch (const sm::PairingError& e) {
-        return json{{"ok", false}, {"error", e.what()}, {"pair", e.pair}}.dump();
-      }
-      const sm::MajorPairs& major = *checked;
-      sm::Alignment result = sm::alignCharacters(*a_.param, *b_.param, major, options, progressOf(progress));
-      json out = sm::alignmentToJson(result, options, a.skeleton, b.skeleton);
-      alignment_ = std::move(result);
+      if (std::optional<std::string> refusal = alignSlots(pairingJson, options, progress)) return *refusal;
+      json out = sm::alignmentToJson(*alignment_, options, a_.character->skeleton, b_.character->skeleton);
       return json{{"ok", true}, {"align", out}}.dump();
     });
+  }
+
+  /// Stages 3–5 on slots A and B: aligns them as align does (same needs, options and refusals),
+  /// then builds their morph (sm::morphCharacters; options also {"simplify": true|false}, default
+  /// true: the page draws the simplified common mesh) and keeps its GLB (io/morph_glb.h) for
+  /// takeMorphGlb. Answers {"ok": true, "morph": <spheremorph morph --json>, with "glb_bytes"}.
+  /// Progress: stages "merge A", "merge B", "align", "remesh", "simplify", "measure", "write".
+  std::string morph(const std::string& pairingJson, const std::string& optionsJson, const emscripten::val& progress) {
+    return guarded([&] {
+      const auto started = std::chrono::steady_clock::now();
+      const sm::AlignOptions options = alignOptionsFromJson(optionsJson);
+      sm::MorphOptions morphOptions;
+      morphOptions.simplify = booleanOption(optionsJson, "simplify", true);
+      morphGlb_.clear();
+      if (std::optional<std::string> refusal = alignSlots(pairingJson, options, progress)) return *refusal;
+      const sm::Character &a = *a_.character, &b = *b_.character;
+      const sm::SphereParameterization &pa = *a_.param, &pb = *b_.param;
+      const sm::ProgressFn report = progressOf(progress);
+      const sm::Morph m = sm::morphCharacters(*alignment_, a, pa, b, pb, morphOptions, report);
+      sm::report(report, "write", 0);
+      std::vector<uint8_t> glb = sm::morphGlb(m.common, a, pa, b, pb, m.placement);
+      sm::report(report, "write", 1);
+      json j = sm::morphToJson(m, *alignment_);
+      j["mode"] = options.piecewise ? "piecewise" : "hierarchical";
+      j["align_seconds"] = alignment_->seconds;
+      j["glb_bytes"] = glb.size();
+      j["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+      morphGlb_ = std::move(glb);
+      return json{{"ok", true}, {"morph", j}}.dump();
+    });
+  }
+
+  /// The GLB of the last morph as a fresh Uint8Array, handed over once (the core lets go of it);
+  /// null when there is none.
+  emscripten::val takeMorphGlb() {
+    if (morphGlb_.empty()) return emscripten::val::null();
+    emscripten::val out = copyOut("Uint8Array", morphGlb_);
+    std::vector<uint8_t>().swap(morphGlb_);
+    return out;
   }
 
   /// Pair `pair`'s spheres of the last alignment (in alignSpheres' pairing order), in the pair's
@@ -276,6 +297,39 @@ class Core {
     std::optional<sm::SphereParameterization> param;  // of `segmentation`, or the single sphere
   };
 
+  /// Stages 3–4 on slots A and B (see align): keeps the alignment in alignment_ and answers
+  /// nothing, or answers the refusal of the pairing ({"ok": false, "error", "pair"}).
+  std::optional<std::string> alignSlots(const std::string& pairingJson, const sm::AlignOptions& options,
+                                        const emscripten::val& progress) {
+    requireBoth();
+    for (const Slot* s : {&a_, &b_}) {
+      const std::string name = s == &a_ ? "A" : "B";
+      if (!s->segmentation) throw sm::InputError("character " + name + " is not segmented (segment it first)");
+      if (!s->param) throw sm::InputError("character " + name + " has no spheres (run Parameterize on " + name + " first)");
+      if (s->param->mode != sm::SphereParameterization::Mode::Hierarchical) {
+        throw sm::InputError("character " + name + " has a single sphere; alignment needs one sphere per segment (run Parameterize on " + name + ")");
+      }
+    }
+    json j = json::parse(pairingJson, nullptr, false);
+    if (j.is_discarded()) throw sm::InputError("pairing is not valid JSON");
+    const sm::Character &a = *a_.character, &b = *b_.character;
+    std::optional<sm::MajorPairs> checked;
+    try {
+      const sm::Pairing p = sm::pairingFromJson(j, a.skeleton, b.skeleton);
+      checked = sm::validateMajorPairs(p, a, *a_.segmentation, b, *b_.segmentation);
+    } catch (const sm::PairingError& e) {
+      return json{{"ok", false}, {"error", e.what()}, {"pair", e.pair}}.dump();
+    }
+    alignment_ = sm::alignCharacters(*a_.param, *b_.param, *checked, options, progressOf(progress));
+    return std::nullopt;
+  }
+  /// Option `key` of the options object `text`: a boolean, `fallback` when absent.
+  static bool booleanOption(const std::string& text, const char* key, bool fallback) {
+    json j = json::parse(text.empty() ? "{}" : text, nullptr, false);
+    if (j.is_discarded() || !j.is_object() || !j.contains(key)) return fallback;
+    if (!j[key].is_boolean()) throw sm::InputError(std::string("option ") + key + " must be true or false");
+    return j[key].get<bool>();
+  }
   /// Keeps `p` (a parameterization of `c`) as the slot's and answers {"ok": true, "param": ...}.
   static std::string keepParam(Slot& target, const sm::Character& c, sm::SphereParameterization p) {
     json j = sm::sphereParameterizationToJson(p, c.skeleton);
@@ -387,6 +441,7 @@ class Core {
 
   Slot a_, b_;
   std::optional<sm::Alignment> alignment_;  // of the slots' current spheres
+  std::vector<uint8_t> morphGlb_;           // of the last morph, until taken
 };
 
 }  // namespace
@@ -399,6 +454,8 @@ EMSCRIPTEN_BINDINGS(spheremorph) {
       .function("checkPairs", &Core::checkPairs)
       .function("align", &Core::align)
       .function("alignSpheres", &Core::alignSpheres)
+      .function("morph", &Core::morph)
+      .function("takeMorphGlb", &Core::takeMorphGlb)
       .function("segment", &Core::segment)
       .function("segmentMesh", &Core::segmentMesh)
       .function("param", &Core::param)

@@ -41,10 +41,7 @@
 
 #include "align/align_json.h"
 #include "io/morph_glb.h"
-#include "remesh/common_mesh_json.h"
-#include "remesh/common_simplify.h"
-#include "remesh/morph_metrics.h"
-#include "remesh/placement.h"
+#include "remesh/morph.h"
 #include "bench.h"
 #include "builtin/builtin.h"
 #include "common/error.h"
@@ -257,33 +254,12 @@ int run(const std::vector<std::string>& args) {
     const sm::Character &a = r.a, &b = r.b;
     const sm::SphereParameterization &pa = r.pa, &pb = r.pb;
     const sm::Alignment& alignment = r.alignment;
-    sm::CommonMesh common = sm::buildCommonMesh(alignment, pa, pb);
-    std::optional<sm::SimplifyStats> simplified;
-    if (simplify) simplified = sm::simplifyCommonMesh(common, pa, pb);
-    const sm::CommonMeshExactness exactness = sm::measureExactness(common, a, b);
-    nlohmann::json j = sm::commonMeshToJson(common, exactness, static_cast<int>(alignment.pairs.size()));
-    // The morph's figures, B placed in A's frame (issue 6, items 3-5).
-    const sm::Similarity place = sm::placementOfB(alignment.major, a.skeleton, b.skeleton);
-    std::vector<sm::Vec3> placedB;
-    placedB.reserve(common.positionB.size());
-    for (const sm::Vec3& p : common.positionB) placedB.push_back(place.apply(p));
-    const sm::MorphFigures figures = sm::measureMorph(common.positionA, placedB, common.triangles);
-    j["size_shape_mean_u05"] = figures.sizeShapeMeanU05;
-    j["size_shape_max"] = figures.sizeShapeMax;
-    j["inverted_morphed_max"] = figures.invertedMorphedMax;
-    j["size_shape_by_u"] = figures.sizeShapeMean;
-    j["inverted_by_u"] = figures.inverted;
-    j["measured_triangles"] = figures.measuredTriangles;
-    j["placement"] = {{"scale", place.scale},
-                      {"rotation_angle", Eigen::AngleAxisd(place.rotation).angle()},
-                      {"translation", {place.translation.x(), place.translation.y(), place.translation.z()}}};
-    if (!output.empty()) sm::writeFileBytes(sm::morphGlb(common, a, pa, b, pb, place), output);
-    if (simplified)
-      j["simplify"] = {{"triangles_before", simplified->trianglesBefore}, {"triangles_after", simplified->trianglesAfter},
-                       {"vertices_before", simplified->verticesBefore}, {"vertices_after", simplified->verticesAfter},
-                       {"seam_vertices", simplified->seamVertices}, {"seconds", simplified->seconds}};
+    sm::MorphOptions morphOptions;
+    morphOptions.simplify = simplify;
+    const sm::Morph morph = sm::morphCharacters(alignment, a, pa, b, pb, morphOptions);
+    nlohmann::json j = sm::morphToJson(morph, alignment);
+    if (!output.empty()) sm::writeFileBytes(sm::morphGlb(morph.common, a, pa, b, pb, morph.placement), output);
     j["mode"] = options.piecewise ? "piecewise" : "hierarchical";
-    j["major_spheres"] = alignment.pairs.size();
     j["align_seconds"] = alignment.seconds;
     j["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     if (json) {

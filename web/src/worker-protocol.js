@@ -9,6 +9,9 @@
 //   {type: 'param-single', id, slot: 'A'|'B'}                             (the whole character as one sphere)
 //   {type: 'align', id, pairing: {pairs}, options: {alpha, beta, piecewise}} (stages 3–4 on both
 //                                                     slots' spheres; needs both parameterized)
+//   {type: 'morph', id, pairing: {pairs}, options: {alpha, beta, piecewise, simplify}} (stages 3–5:
+//                                                     align, then the common mesh; needs both
+//                                                     parameterized)
 // worker -> page
 //   {type: 'ready'}                                   the core is instantiated; requests may flow
 //   {type: 'progress', id, stage: string, fraction}   fraction in [0, 1]; param's stages are
@@ -34,7 +37,13 @@
 //                                                     the CLI's `align --json`; spheres[i]: pair
 //                                                     i's spheres before and after the exact
 //                                                     alignment, see Core::alignSpheres), or a
-//                                                     refusal of the pairing as check-pairs's
+//                                                     refusal of the pairing as check-pairs's;
+//                                                     morph: {ok: true, morph, glb} (morph: the
+//                                                     CLI's `morph --json`; glb: ArrayBuffer, the
+//                                                     morph as `morph -o` writes it, transferred)
+//                                                     or a refusal as align's. Its progress
+//                                                     stages: align's, then "remesh", "simplify",
+//                                                     "measure", "write"
 //   {type: 'error', id, message}                      the request failed (id null: the core did
 //                                                     not start); the slot keeps what it had
 // Requests are answered in the order they were sent. `id` is a positive integer chosen by the page.
@@ -49,6 +58,7 @@ export const Request = Object.freeze({
   param: (id, slot) => ({ type: 'param', id, slot }),
   paramSingle: (id, slot) => ({ type: 'param-single', id, slot }),
   align: (id, pairing, options) => ({ type: 'align', id, pairing, options }),
+  morph: (id, pairing, options) => ({ type: 'morph', id, pairing, options }),
 });
 
 export const Reply = Object.freeze({
@@ -74,8 +84,9 @@ export function requestProblem(msg) {
       if (!msg.pairing || !Array.isArray(msg.pairing.pairs)) return 'check-pairs: pairing needs a pairs array';
       return '';
     case 'align':
-      if (!msg.pairing || !Array.isArray(msg.pairing.pairs)) return 'align: pairing needs a pairs array';
-      if (!msg.options || typeof msg.options !== 'object') return 'align: options must be an object';
+    case 'morph':
+      if (!msg.pairing || !Array.isArray(msg.pairing.pairs)) return `${msg.type}: pairing needs a pairs array`;
+      if (!msg.options || typeof msg.options !== 'object') return `${msg.type}: options must be an object`;
       return '';
     case 'segment':
     case 'param':

@@ -1,7 +1,7 @@
 // The core worker: runs the C++ core (WASM, Embind) off the page's thread.
 // It parses characters with the same loader as the command line and answers with summaries and
-// pairings, with segmentations, spherical parameterizations and alignments (JSON plus typed
-// arrays, transferred); see worker-protocol.js for the messages.
+// pairings, with segmentations, spherical parameterizations, alignments and morphs (JSON plus
+// typed arrays and GLB bytes, transferred); see worker-protocol.js for the messages.
 import createSphereMorph from '../generated/spheremorph.mjs';
 import wasmUrl from '../generated/spheremorph.wasm?url';
 import { Reply, requestProblem } from './worker-protocol.js';
@@ -112,6 +112,13 @@ function handle(msg) {
     case 'align': {
       const answer = verdict(core.align(JSON.stringify(msg.pairing), JSON.stringify(msg.options), progressOf(msg.id)));
       return answer.ok ? withAlignedSpheres(answer.align) : { result: answer };
+    }
+    case 'morph': {
+      const answer = verdict(core.morph(JSON.stringify(msg.pairing), JSON.stringify(msg.options), progressOf(msg.id)));
+      if (!answer.ok) return { result: answer };
+      const glb = core.takeMorphGlb();
+      if (!(glb instanceof Uint8Array)) throw new Error('the core kept no morph GLB');
+      return { result: { ok: true, morph: answer.morph, glb: glb.buffer }, transfer: [glb.buffer] };
     }
     default:
       throw new Error(`unknown request type ${msg.type}`);

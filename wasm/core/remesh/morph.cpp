@@ -1,0 +1,58 @@
+#include "remesh/morph.h"
+
+#include <Eigen/Geometry>
+
+namespace sm {
+
+void MorphOptions::validate() const {
+  remesh.validate();
+  if (simplify) simplifyOptions.validate();
+}
+
+Morph morphCharacters(const Alignment& alignment, const Character& a, const SphereParameterization& pa,
+                      const Character& b, const SphereParameterization& pb, const MorphOptions& options,
+                      const ProgressFn& progress) {
+  options.validate();
+  Morph m;
+  m.common = buildCommonMesh(alignment, pa, pb, options.remesh, progress);
+  if (options.simplify) {
+    report(progress, "simplify", 0);
+    m.simplified = simplifyCommonMesh(m.common, pa, pb, options.simplifyOptions);
+    report(progress, "simplify", 1);
+  }
+  report(progress, "measure", 0);
+  m.exactness = measureExactness(m.common, a, b);
+  report(progress, "measure", 0.5);
+  m.placement = placementOfB(alignment.major, a.skeleton, b.skeleton);
+  std::vector<Vec3> placedB;
+  placedB.reserve(m.common.positionB.size());
+  for (const Vec3& p : m.common.positionB) placedB.push_back(m.placement.apply(p));
+  m.figures = measureMorph(m.common.positionA, placedB, m.common.triangles);
+  report(progress, "measure", 1);
+  return m;
+}
+
+nlohmann::json morphToJson(const Morph& m, const Alignment& alignment) {
+  nlohmann::json j = commonMeshToJson(m.common, m.exactness, static_cast<int>(alignment.pairs.size()));
+  const MorphFigures& f = m.figures;
+  j["size_shape_mean_u05"] = f.sizeShapeMeanU05;
+  j["size_shape_max"] = f.sizeShapeMax;
+  j["inverted_morphed_max"] = f.invertedMorphedMax;
+  j["size_shape_by_u"] = f.sizeShapeMean;
+  j["inverted_by_u"] = f.inverted;
+  j["measured_triangles"] = f.measuredTriangles;
+  const Similarity& p = m.placement;
+  j["placement"] = {{"scale", p.scale},
+                    {"rotation_angle", Eigen::AngleAxisd(p.rotation).angle()},
+                    {"translation", {p.translation.x(), p.translation.y(), p.translation.z()}}};
+  if (m.simplified) {
+    const SimplifyStats& s = *m.simplified;
+    j["simplify"] = {{"triangles_before", s.trianglesBefore}, {"triangles_after", s.trianglesAfter},
+                     {"vertices_before", s.verticesBefore},   {"vertices_after", s.verticesAfter},
+                     {"seam_vertices", s.seamVertices},       {"seconds", s.seconds}};
+  }
+  j["major_spheres"] = alignment.pairs.size();
+  return j;
+}
+
+}  // namespace sm
