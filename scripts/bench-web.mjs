@@ -6,6 +6,12 @@
 // naming the browser. Progress goes to stderr.
 //
 //   node scripts/bench-web.mjs [--repeats N] [FILE...]      (npm run bench:web -- …)
+//   node scripts/bench-web.mjs --morph MORPH.glb [--seconds S]
+//
+// With --morph, the morph player instead: the page opens MORPH.glb (`spheremorph morph -o`), plays
+// it for S seconds (default 5) with the shape ratio sweeping, and prints the JavaScript time per
+// frame of skinning both sides (both clips and skeletons, B's bone texture; mean of the last 120
+// frames) and the frames per second, for the common mesh's triangle count.
 //
 // FILE: a .glb/.gltf path (served to the page by the script), builtin:<id>, or an http(s) URL.
 // No FILE: the built-ins and ../shared/characters/*.glb (SPHEREMORPH_CHARACTERS overrides the
@@ -29,17 +35,49 @@ class BenchError extends Error {}
 function parseArgs(argv) {
   const files = [];
   let repeats = 3;
+  let morph = null;
+  let seconds = 5;
   for (let i = 0; i < argv.length; i++) {
-    if (argv[i] === '--repeats') {
+    if (argv[i] === '--morph') {
+      morph = argv[++i];
+      if (!morph || !existsSync(morph)) throw new BenchError(`--morph takes a morph GLB that exists, not ${morph}`);
+    } else if (argv[i] === '--seconds') {
+      seconds = Number(argv[++i]);
+      if (!(seconds >= 1 && seconds <= 600)) throw new BenchError('--seconds takes a number from 1 to 600');
+    } else if (argv[i] === '--repeats') {
       repeats = Number(argv[++i]);
       if (!Number.isInteger(repeats) || repeats < 1 || repeats > 20) throw new BenchError('--repeats takes an integer from 1 to 20');
     } else if (argv[i].startsWith('--')) {
-      throw new BenchError(`unknown option ${argv[i]} (usage: bench-web.mjs [--repeats N] [FILE...])`);
+      throw new BenchError(`unknown option ${argv[i]} (usage: bench-web.mjs [--repeats N] [FILE...] | --morph MORPH.glb [--seconds S])`);
     } else {
       files.push(argv[i]);
     }
   }
-  return { files, repeats };
+  if (morph && files.length) throw new BenchError('--morph takes no other FILE');
+  return { files, repeats, morph, seconds };
+}
+
+/** The morph player's frame time on `file` (see the top): prints one line. */
+async function benchMorphFrame(page, url, file, seconds) {
+  const state = () => page.evaluate(() => window.__spheremorph.state());
+  await page.goto(url, { waitUntil: 'domcontentloaded' });
+  await page.waitForFunction(() => window.__spheremorph?.state().coreReady && window.__spheremorph.state().idle, null, { timeout: 120_000 });
+  await page.locator('#morph-panel .morph-file').setInputFiles(file);
+  await page.waitForFunction(() => ['ready', 'failed'].includes(window.__spheremorph.state().morph.state), null, { timeout: 120_000 });
+  const opened = (await state()).morph;
+  if (opened.state !== 'ready' || opened.name !== path.basename(file)) throw new BenchError(`the page could not open ${file}: ${opened.reason}`);
+  const triangles = await page.evaluate(() => Number(/of (\d+) common triangles/.exec(document.querySelector('#morph-panel .morph-status').textContent)?.[1]));
+  await page.locator('#morph-panel .morph-auto').check();
+  if ((await page.locator('#play-toggle').getAttribute('aria-pressed')) !== 'true') await page.locator('#play-toggle').click();
+  const frames = await page.evaluate((ms) => new Promise((resolve) => {
+    let n = 0;
+    const t0 = performance.now();
+    const tick = () => (performance.now() - t0 < ms ? (n++, requestAnimationFrame(tick)) : resolve(n / (ms / 1000)));
+    requestAnimationFrame(tick);
+  }), seconds * 1000);
+  const { frameMs } = (await state()).morph;
+  process.stdout.write(`morph-frame ${path.basename(file)}: ${triangles} common triangles, ${frameMs.toFixed(3)} ms of JavaScript per frame ` +
+    `skinning both sides (mean of the last 120 frames), ${frames.toFixed(1)} frames/s\n`);
 }
 
 /** The native bench's default inputs: the built-ins, then the shared characters by name. */
@@ -99,12 +137,12 @@ async function startVite(port) {
   throw new BenchError(`vite did not answer at ${url} within 60 s`);
 }
 
-async function run({ files, repeats }) {
+async function run({ files, repeats, morph, seconds }) {
   for (const needed of ['web/generated/spheremorph.mjs', 'public/characters/biped.glb']) {
     if (!existsSync(path.join(repo, needed))) throw new BenchError(`${needed} is missing: run scripts/setup.sh first`);
   }
   if (!existsSync(CHROMIUM)) throw new BenchError(`${CHROMIUM} is missing: run scripts/setup.sh --tests first`);
-  const { sources, served } = sourcesOf(files.length ? files : defaultInputs());
+  const { sources, served } = morph ? { sources: [], served: new Map() } : sourcesOf(files.length ? files : defaultInputs());
 
   const vite = await startVite(await freePort());
   let browser = null;
@@ -130,6 +168,12 @@ async function run({ files, repeats }) {
       const file = served.get(new URL(route.request().url()).pathname.replace(/^\//, ''));
       return file ? route.fulfill({ path: file, contentType: 'model/gltf-binary' }) : route.fulfill({ status: 404 });
     });
+    if (morph) {
+      process.stdout.write(`browser: Chromium ${browser.version()} (headless, ${CHROMIUM})\n`);
+      await benchMorphFrame(page, vite.url, path.resolve(morph), seconds);
+      if (problems.length) throw new BenchError(`the page reported problems:\n  ${problems.join('\n  ')}`);
+      return;
+    }
     await page.exposeFunction('benchRow', (row) => process.stdout.write(`${formatBenchRow(row)}\n`));
 
     process.stdout.write(`browser: Chromium ${browser.version()} (headless, ${CHROMIUM}), the core in a module worker, best of ${repeats}\n`);

@@ -5,7 +5,7 @@
 // waits only bound how long the core may take.
 import { fileURLToPath } from 'node:url';
 import config from './playwright.config.js';
-import { expect, openApp, pause, screenshotPixels, segmented, state, test } from './fixtures.js';
+import { applyPairs, expect, openApp, pause, screenshotPixels, segmented, state, test } from './fixtures.js';
 
 // The alignment keeps a core busy for a minute or more; at normal priority it starves the spec
 // running beside it on a two-core machine past the 45 s timeout. This browser yields instead.
@@ -36,14 +36,6 @@ async function aligned(page) {
     timeout: ALIGN_TIMEOUT,
   });
   return (await state(page)).align;
-}
-
-async function applyPairs(page, pairs) {
-  const text = page.locator('#pairs-text');
-  if (!(await text.isVisible())) await page.locator('.pairs-text summary').click();
-  await text.fill(JSON.stringify(pairs));
-  await page.getByRole('button', { name: 'Apply' }).click();
-  await expect.poll(async () => (await state(page)).pairs).toEqual(pairs.pairs);
 }
 
 /**

@@ -41,6 +41,15 @@ export async function segmented(page, side) {
   return (await state(page))[side].segments;
 }
 
+/** Puts a pairing in through the page's "Pairs as text" and waits until the page has it. */
+export async function applyPairs(page, pairs) {
+  const text = page.locator('#pairs-text');
+  if (!(await text.isVisible())) await page.locator('.pairs-text summary').click();
+  await text.fill(JSON.stringify(pairs));
+  await page.getByRole('button', { name: 'Apply' }).click();
+  await expect.poll(async () => (await state(page)).pairs).toEqual(pairs.pairs);
+}
+
 /** Stops the clips so that bones stay where they were measured. */
 export async function pause(page) {
   const toggle = page.locator('#play-toggle');

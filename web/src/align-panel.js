@@ -78,6 +78,11 @@ export class AlignPanel {
     this.clear();
   }
 
+  /** The options {alpha, beta, piecewise} as they are set; throws the first problem. */
+  options() {
+    return readOptions(this.alpha, this.beta, this.piecewise);
+  }
+
   /** Whether Align may be pressed. */
   setEnabled(enabled) {
     this.button.disabled = !enabled;

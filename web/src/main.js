@@ -1,10 +1,14 @@
 // The SphereMorph page: two characters side by side, their skeletons, the joint pairing between
-// them, their segments, the segments' spheres and the alignment of the spheres by the pairs. This
-// module wires the others together and owns the page's state.
+// them, their segments, the segments' spheres, the alignment of the spheres by the pairs, and the
+// morph of one character into the other. This module wires the others together and owns the
+// page's state.
 import { AlignPanel } from './align-panel.js';
 import { AlignView } from './align-view.js';
 import { CharacterView, parseGltf } from './character-view.js';
 import { distortionClasses, distortionColours, distortionGradientCss } from './distortion-colours.js';
+import { readMorph } from './morph-file.js';
+import { MorphPanel, describeMorph, morphStages } from './morph-panel.js';
+import { MorphView } from './morph-view.js';
 import { Pairing } from './pairing.js';
 import { SegmentOverlay } from './segment-overlay.js';
 import { readSegmentation } from './segmentation.js';
@@ -61,6 +65,15 @@ let distortionShown = false;
  */
 const noAlignment = () => ({ state: 'none', result: null, params: null, reason: '', shown: -1 });
 let alignment = noAlignment();
+/**
+ * The morph (stages 3–5, or a morph GLB opened): state 'none'|'running'|'ready'|'failed'; figures:
+ * the core's answer (null for an opened file); bytes: the morph GLB (for Save); name: what it is.
+ */
+const noMorph = () => ({ state: 'none', figures: null, bytes: null, name: '', reason: '' });
+let morph = noMorph();
+/** The sweep of the shape ratio while they walk: on, and its clock (s). */
+const sweep = { on: false, time: 0, shownAt: 0 };
+const SWEEP_PERIOD = 8;
 
 const jointName = (side, j) => sides[side].summary.skeleton[j].name;
 const hasJoint = (side) => (name) => Boolean(sides[side].view?.jointByName.has(name));
@@ -140,6 +153,20 @@ const alignPanel = new AlignPanel($('#align-panel'), $('#align-figure'), {
   onPhase: () => showAlignedPair(alignment.shown),
 });
 
+const morphPanel = new MorphPanel($('#morph-panel'), {
+  onRun: (options) => runMorph(options),
+  onOpen: (file) => openMorph(file),
+  onSave: () => saveMorph(),
+  onView: (shown) => viewer?.showMorph(shown),
+  onShown: (what) => withMorphView((view) => view.setShown(what)),
+  onShape: (u) => withMorphView((view) => view.setShape(u)),
+  onTexture: (u) => withMorphView((view) => view.setTexture(u)),
+  onSweep: (on) => (sweep.on = on),
+  onChecker: (on) => withMorphView((view) => view.setChecker(on)),
+  onScale: (s) => withMorphView((view) => view.setUserScale(s)),
+  onClips: (iA, iB) => withMorphView((view) => view.setClips(iA, iB)),
+});
+
 const pairsList = new PairsList($('#pairs-list'), $('#pair-check'), (i) => {
   try {
     pairing.remove(i);
@@ -213,7 +240,9 @@ function updateButtons() {
     spherePanels[side].setEnabled(coreReady && s.seg.state === 'ready' && s.sphere.state !== 'running');
   }
   distortionToggle.disabled = !SIDES.some((side) => sides[side].sphere.state === 'ready');
-  alignPanel.setEnabled(coreReady && bothSegmented() && pendingLoads === 0 && alignment.state !== 'running');
+  const coreFree = alignment.state !== 'running' && morph.state !== 'running';
+  alignPanel.setEnabled(coreReady && bothSegmented() && pendingLoads === 0 && coreFree);
+  morphPanel.setEnabled(coreReady && bothSegmented() && pendingLoads === 0 && coreFree);
 }
 
 // ---- loading -----------------------------------------------------------------------------
@@ -553,12 +582,15 @@ function clearAlignment() {
 /** The reason of a failed request, without the worker's prefix. */
 const reasonOf = (err) => (err instanceof Error ? err.message : String(err)).replace(/^worker: /, '');
 
-/** Makes a side's spheres if it has none (Align needs both); throws why when they fail. */
-async function ensureSpheres(side) {
+/**
+ * Makes a side's spheres if it has none (Align and Morph need both), telling `progress(stage,
+ * fraction)`; throws why when they fail.
+ */
+async function ensureSpheres(side, progress) {
   const s = sides[side];
   if (s.sphere.state === 'ready') return;
-  alignPanel.showProgress(`spheres of ${side} first`, 0);
-  parameterize(side, (stage, f) => alignPanel.showProgress(`spheres of ${side} first (${stage})`, f));
+  progress('', 0);
+  parameterize(side, progress);
   await s.queue; // also when they were already being made
   if (s.sphere.state !== 'ready') throw new Error(`the spheres of ${side} are not available${s.sphere.reason ? `: ${s.sphere.reason}` : ''}`);
 }
@@ -579,7 +611,9 @@ async function align(options) {
   updateButtons();
   let next;
   try {
-    for (const side of SIDES) await ensureSpheres(side);
+    for (const side of SIDES) {
+      await ensureSpheres(side, (stage, f) => alignPanel.showProgress(`spheres of ${side} first${stage ? ` (${stage})` : ''}`, f));
+    }
     const params = { A: sides.A.sphere.param, B: sides.B.sphere.param };
     const answer = await client.align(pairs, options, (stage, f) => alignPanel.showProgress(stage, f));
     if (SIDES.some((side) => sides[side].sphere.param !== params[side])) {
@@ -652,6 +686,124 @@ function setClip(side, i) {
   s.clip = i;
   s.view.setClip(i);
   viewer?.redraw();
+}
+
+// ---- morph -------------------------------------------------------------------------------
+
+/** Runs `f` on the morph view, if there is one, and redraws. */
+function withMorphView(f) {
+  if (!viewer?.morph) return;
+  try {
+    f(viewer.morph);
+  } catch (err) {
+    report(err);
+  }
+  viewer.redraw();
+}
+
+/**
+ * Stages 3–5 with the Align panel's α, β and piece-wise and `simplify`: makes the spheres a side
+ * lacks, then asks the core to align by the current pairs and build the morph, one progress bar
+ * per stage; then plays it. A refusal of the pairs shows next to the pair list; any failure says
+ * why in the Morph panel, and a morph already playing keeps playing.
+ */
+async function runMorph({ simplify }) {
+  if (morph.state === 'running' || !bothSegmented()) return;
+  let options;
+  try {
+    options = { ...alignPanel.options(), simplify };
+  } catch (err) {
+    morphPanel.fail(err.message);
+    return;
+  }
+  const pairs = pairing.toJSON();
+  const previous = morph;
+  morph = { ...previous, state: 'running' };
+  morphPanel.running(morphStages(simplify));
+  updateButtons();
+  try {
+    for (const side of SIDES) await ensureSpheres(side, (stage, f) => morphPanel.progress(`spheres of ${side}`, f));
+    const params = { A: sides.A.sphere.param, B: sides.B.sphere.param };
+    const answer = await client.morph(pairs, options, (stage, f) => morphPanel.progress(stage, f));
+    if (SIDES.some((side) => sides[side].sphere.param !== params[side])) {
+      throw new Error('a character or its spheres changed meanwhile: morph again');
+    }
+    if (!answer.ok) {
+      pairsList.showCheck({ state: 'refused', message: answer.error, pair: answer.pair ?? -1 });
+      throw new Error(answer.error);
+    }
+    morphPanel.progress('display', 0);
+    const clips = { A: sides.A.clip, B: sides.B.clip };
+    await showMorph(answer.glb, `${sides.A.name} → ${sides.B.name}`, answer.morph, clips);
+  } catch (err) {
+    morph = { ...previous, state: previous.state === 'ready' ? 'ready' : 'failed', reason: reasonOf(err) };
+    morphPanel.fail(reasonOf(err));
+  }
+  updateButtons();
+}
+
+/**
+ * Plays a morph GLB: reads it (morph-file.js), puts its view in the centre with the panel's
+ * settings, and keeps the bytes for Save. Throws what is wrong with the file; the morph shown
+ * before then stays.
+ */
+async function showMorph(bytes, name, figures, clips = { A: 0, B: 0 }) {
+  if (!viewer) throw new Error(`${NAME}: the morph cannot be shown without WebGL`);
+  const read = await readMorph(bytes.slice(0), name);
+  const fit = (i, n) => (i >= 0 && i < n ? i : n > 0 ? 0 : -1);
+  const chosen = { A: fit(clips.A, read.a.animations.length), B: fit(clips.B, read.b.animations.length) };
+  const view = new MorphView(read, { height: DISPLAY_HEIGHT, x: 0, clipA: chosen.A, clipB: chosen.B });
+  const settings = morphPanel.values();
+  view.setShape(settings.shape);
+  view.setTexture(settings.texture);
+  view.setChecker(settings.checker);
+  view.setUserScale(settings.scale);
+  view.setShown(settings.shown);
+  viewer.setMorph(view);
+  viewer.showMorph(true);
+  morph = { state: 'ready', figures, bytes, name, reason: '' };
+  const triangles = figures?.common_triangles ?? read.info.commonTriangles;
+  morphPanel.done(figures ? describeMorph(figures) : `${name}: a morph of ${triangles} common triangles`, view.clipNames(), chosen);
+}
+
+/** Opens a morph GLB from disk (Save's, or `spheremorph morph -o`'s) and plays it. */
+async function openMorph(file) {
+  try {
+    const data = await readFile(file);
+    await showMorph(data.bytes, data.name, null);
+  } catch (err) {
+    morphPanel.fail(reasonOf(err));
+    report(err);
+  }
+  updateButtons();
+}
+
+/** Downloads the morph being shown as a GLB. */
+function saveMorph() {
+  if (!morph.bytes) return;
+  const url = URL.createObjectURL(new Blob([morph.bytes], { type: 'model/gltf-binary' }));
+  const link = document.createElement('a');
+  link.href = url;
+  link.download = `${morph.name.replace(/\.(glb|gltf)\b/g, '').replace(/[^\w.-]+/g, '-').replace(/^-+|-+$/g, '') || 'morph'}.morph.glb`;
+  document.body.append(link);
+  link.click();
+  link.remove();
+  setTimeout(() => URL.revokeObjectURL(url), 10_000);
+}
+
+if (viewer) {
+  // The sweep of u while they walk (B to A and back), and the frame time, once a second.
+  viewer.morphDriver = (dt) => {
+    if (sweep.on) {
+      sweep.time = (sweep.time + dt) % SWEEP_PERIOD;
+      morphPanel.setShape(0.5 - 0.5 * Math.cos((2 * Math.PI * sweep.time) / SWEEP_PERIOD));
+    }
+    sweep.shownAt += dt;
+    if (sweep.shownAt >= 1) {
+      sweep.shownAt = 0;
+      morphPanel.showFrameTime(viewer.morph.frameMs, morph.figures?.common_triangles ?? viewer.morph.morph.info.commonTriangles);
+    }
+  };
 }
 
 // ---- selection and pairs -----------------------------------------------------------------
@@ -782,6 +934,19 @@ window.__spheremorph = {
     return {
       coreReady,
       idle: pendingLoads === 0 && !restoring,
+      morph: {
+        state: morph.state,
+        reason: morph.reason,
+        figures: morph.figures,
+        name: morph.name,
+        viewShown: Boolean(viewer?.morphShown),
+        shown: viewer?.morph?.shown ?? null,
+        shape: viewer?.morph?.shape ?? null,
+        texture: viewer?.morph?.texture ?? null,
+        phase: viewer?.morph?.phase ?? null,
+        frameMs: viewer?.morph?.frameMs ?? null,
+        clips: viewer?.morph ? { A: viewer.morph.clips.A?.index ?? -1, B: viewer.morph.clips.B?.index ?? -1 } : null,
+      },
       align: {
         state: alignment.state,
         reason: alignment.reason,

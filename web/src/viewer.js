@@ -64,6 +64,9 @@ export class Viewer {
     this.controls.addEventListener('change', () => (this.dirty = true));
 
     this.views = { A: null, B: null };
+    this.morph = null; // a MorphView, shown instead of the two characters while morphShown
+    this.morphShown = false;
+    this.morphDriver = null; // (dt) => void, run before the shown morph advances (its sweep of u)
     this.playing = true;
     this.dirty = true;
     this.timer = new THREE.Timer();
@@ -81,7 +84,26 @@ export class Viewer {
   setView(side, view) {
     this.views[side]?.dispose();
     this.views[side] = view;
+    if (view) {
+      view.root.visible = !this.morphShown;
+      this.scene.add(view.root);
+    }
+    this.dirty = true;
+  }
+
+  /** Puts a MorphView in the centre (disposing the one it replaces; null: none). */
+  setMorph(view) {
+    this.morph?.dispose();
+    this.morph = view;
     if (view) this.scene.add(view.root);
+    this.showMorph(this.morphShown && Boolean(view));
+  }
+
+  /** Shows the morph instead of the two characters (and back). */
+  showMorph(shown) {
+    this.morphShown = shown && Boolean(this.morph);
+    for (const view of Object.values(this.views)) if (view) view.root.visible = !this.morphShown;
+    if (this.morph) this.morph.root.visible = this.morphShown;
     this.dirty = true;
   }
 
@@ -116,11 +138,18 @@ export class Viewer {
     const dt = Math.min(this.timer.getDelta(), 0.1);
     if (this.playing) {
       for (const view of Object.values(this.views)) view?.update(dt);
+      if (this.morphShown) this.onMorphFrame(dt);
       this.dirty = true;
     }
     if (!this.dirty) return;
     this.dirty = false;
     this.renderer.render(this.scene, this.camera);
+  }
+
+  /** Advances the shown morph, after its driver. */
+  onMorphFrame(dt) {
+    this.morphDriver?.(dt);
+    this.morph.update(dt);
   }
 
   /** Screen (CSS pixel, page client coordinates) positions of a side's joints and click points. */
@@ -136,6 +165,7 @@ export class Viewer {
   /** The bones of both sides near a client point, nearest first: [{side, joint, distance}]. */
   bonesAt(x, y) {
     const hits = [];
+    if (this.morphShown) return hits; // the characters are hidden
     for (const side of ['A', 'B']) {
       const view = this.views[side];
       if (!view) continue;
@@ -152,6 +182,7 @@ export class Viewer {
     this.camera.updateMatrixWorld();
     this.raycaster.setFromCamera(ndc, this.camera);
     let best = null;
+    if (this.morphShown) return best;
     for (const side of ['A', 'B']) {
       const hit = this.views[side]?.segmentAt(this.raycaster);
       if (hit && (!best || hit.distance < best.distance)) best = { side, segment: hit.segment, distance: hit.distance };
