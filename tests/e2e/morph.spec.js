@@ -3,12 +3,13 @@
 // drawn alone with A's own materials, at u = 0 B itself drawn alone in its placement (small pixel
 // difference), at u = ½ unlike both. Saved and opened again, the morph plays the same. Nothing here
 // is timed: the waits only bound how long the core may take.
+import { execFileSync } from 'node:child_process';
+import fs, { mkdtempSync, writeFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
-import { mkdtempSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import path from 'node:path';
 import config from './playwright.config.js';
-import { applyPairs, expect, openApp, pause, screenshotPixels, segmented, state, test } from './fixtures.js';
+import { applyPairs, corpusDir, expect, openApp, pause, screenshotPixels, segmented, state, test } from './fixtures.js';
 
 // As align.spec.js: the core is busy for a minute; this browser yields to the spec beside it.
 test.use({
@@ -16,6 +17,8 @@ test.use({
 });
 
 const MORPH_TIMEOUT = 300_000;
+const CORPUS = corpusDir(fs, path);
+const repo = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
 const PAIRS = { pairs: [['Hips', 'Hips'], ['Head', 'Head']] };
 const CLEAR = [0x1d, 0x24, 0x30];
 
@@ -171,4 +174,51 @@ test('Morph: a progress bar per stage, then the morph plays; u = 1 is A, u = 0 i
     // The page says so in its error area too; that is the only error expected.
     await expect(page.locator('#errors .error')).toHaveCount(1);
   });
+});
+
+/**
+ * The box [x0, y0, x1, y1] of the pixels a screenshot draws (not the clear colour): the rows and
+ * columns with at least 4 such pixels, inside a 3-pixel frame (the element's edge).
+ */
+function drawnBox({ data, width, height }) {
+  const rows = new Array(height).fill(0);
+  const columns = new Array(width).fill(0);
+  for (let y = 3; y < height - 3; y++) {
+    for (let x = 3; x < width - 3; x++) {
+      const i = 4 * (y * width + x);
+      if (Math.abs(data[i] - CLEAR[0]) + Math.abs(data[i + 1] - CLEAR[1]) + Math.abs(data[i + 2] - CLEAR[2]) < 24) continue;
+      rows[y]++;
+      columns[x]++;
+    }
+  }
+  const first = (counts) => counts.findIndex((n) => n >= 4);
+  const last = (counts) => counts.length - 1 - [...counts].reverse().findIndex((n) => n >= 4);
+  return [first(columns), first(rows), last(columns), last(rows)];
+}
+
+test('a morph opened from a file whose bind space is not its scene (Z-up Cesium Man): B stands where A stands', async ({ page }) => {
+  test.skip(!CORPUS, 'the shared character corpus (../shared/characters or $SPHEREMORPH_CHARACTERS) is absent');
+  test.setTimeout(240_000);
+  // The command line makes the morph (natively, about a minute); the page only plays it.
+  const file = path.join(mkdtempSync(path.join(tmpdir(), 'spheremorph-e2e-')), 'cesium_man-biped.morph.glb');
+  execFileSync(path.join(repo, 'build/native/spheremorph'), ['morph', path.join(CORPUS, 'cesium_man.glb'), 'builtin:biped', '--pairs',
+    path.join(repo, 'tests/pairs/cesium_man-biped.json'), '--simplify', '-o', file], { stdio: 'ignore', timeout: 200_000 });
+  await openApp(page);
+  await pause(page);
+  const panel = page.locator('#morph-panel');
+  await panel.locator('.morph-file').setInputFiles(file);
+  await expect.poll(async () => (await state(page)).morph.name, { timeout: 60_000 }).toBe(path.basename(file));
+  await setShown(page, 'A');
+  const a = drawnBox(await screenshotPixels(page));
+  await setShown(page, 'B');
+  const b = drawnBox(await screenshotPixels(page));
+  const height = (q) => q[3] - q[1];
+  const overlap = Math.max(0, Math.min(a[2], b[2]) - Math.max(a[0], b[0])) * Math.max(0, Math.min(a[3], b[3]) - Math.max(a[1], b[1]));
+  const area = (q) => (q[2] - q[0]) * (q[3] - q[1]);
+  const boxes = JSON.stringify({ a, b });
+  expect(height(a), `A is drawn (${boxes})`).toBeGreaterThan(50);
+  // Two upright bipeds of about one size, paired joint for joint: B placed on A, not beside it, not lying down.
+  expect(Math.abs(height(b) / height(a) - 1), `heights (${boxes})`).toBeLessThan(0.25);
+  expect(overlap / Math.min(area(a), area(b)), `overlap (${boxes})`).toBeGreaterThan(0.6);
+  expect(Math.abs((a[1] + a[3]) / 2 - (b[1] + b[3]) / 2) / height(a), `centres (${boxes})`).toBeLessThan(0.15);
 });

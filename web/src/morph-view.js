@@ -46,6 +46,20 @@ function groupByMaterialB(geometry) {
   return order;
 }
 
+/**
+ * Where a glTF's bind space lies in its scene at rest: the root joint's rest frame (relative to
+ * the scene) times its inverse bind matrix. The identity for a file whose rest pose is its bind
+ * pose in scene space; a Z-up file under a rotated root node gives that rotation. The core's
+ * placement maps B's bind space into A's, so the view puts it between these.
+ */
+function bindToScene(gltf, skinned) {
+  gltf.scene.updateMatrixWorld(true);
+  const { bones, boneInverses } = skinned.skeleton;
+  const root = Math.max(0, bones.findIndex((bone) => !bones.includes(bone.parent)));
+  const sceneInverse = gltf.scene.matrixWorld.clone().invert();
+  return sceneInverse.multiply(bones[root].matrixWorld).multiply(boneInverses[root]);
+}
+
 /** The materials of B's glTF by glTF material index (from the parser's associations). */
 function materialsByIndex(gltf) {
   const out = new Map();
@@ -79,6 +93,9 @@ export class MorphView {
     this.meshes = morph.meshes;
     this.bMeshes = morph.bMeshes;
     this.bSkin = morph.bMeshes[0];
+    // B's scene → B's bind space → (placement) A's bind space → A's scene, at rest (no clip yet).
+    this.bindToA = bindToScene(morph.a, morph.meshes[0]);
+    this.sceneToBindB = bindToScene(morph.b, this.bSkin).invert();
     this.boneTexture = createBoneTexture(this.bSkin.skeleton.bones.length);
     this.uniforms = createMorphUniforms(this.boneTexture);
     this.buildMaterials();
@@ -138,7 +155,7 @@ export class MorphView {
    * pose, in A's frame, stays where it is.
    */
   updatePlacement() {
-    const placed = this.morph.placement.matrix;
+    const placed = this.bindToA.clone().multiply(this.morph.placement.matrix).multiply(this.sceneToBindB);
     if (!this.feet) {
       this.bPlace.matrix.copy(placed);
       this.bPlace.updateMatrixWorld(true);
