@@ -163,6 +163,15 @@ test('Morph: a progress bar per stage, then the morph plays; u = 1 is A, u = 0 i
     expect(again.fraction, `opened again at u = ½ (${JSON.stringify(again)})`).toBeLessThan(0.002);
   });
 
+  await test.step('a character loaded meanwhile is shown; the morph stays, a click away', async () => {
+    await page.locator('#side-B .builtin-select').selectOption('hexapod');
+    await expect.poll(async () => (await state(page)).B.source).toBe('builtin:hexapod');
+    expect((await state(page)).morph).toMatchObject({ state: 'ready', viewShown: false });
+    await expect(panel.locator('.morph-show')).not.toBeChecked();
+    await panel.locator('.morph-show').check();
+    expect((await state(page)).morph.viewShown).toBe(true);
+  });
+
   await test.step('a file that is not a morph: the reason, and the morph keeps playing', async () => {
     const dir = mkdtempSync(path.join(tmpdir(), 'spheremorph-e2e-'));
     const bad = path.join(dir, 'plain.glb');

@@ -298,6 +298,9 @@ function commit(side, data, summary, view) {
   // The segmentation belonged to the previous character; segment() makes this one's.
   Object.assign(s, { source: data.source, name: data.name, summary, view, bytes: data.bytes, selected: -1, seg: noSegmentation() });
   viewer?.setView(side, view);
+  // A new character is what the person wants to see; the morph stays, a click away.
+  viewer?.showMorph(false);
+  morphPanel.setViewShown(false);
   const panel = panels[side];
   panel.setSource(data.source);
   panel.setSummary(summary);

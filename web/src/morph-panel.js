@@ -143,7 +143,7 @@ export class MorphPanel {
     this.status.dataset.state = 'ready';
     this.status.textContent = text;
     this.controls.hidden = false;
-    this.show.checked = true;
+    this.setViewShown(true);
     for (const [select, names, i] of [[this.clipA, clips.A, chosen.A], [this.clipB, clips.B, chosen.B]]) {
       select.replaceChildren(element('option', '', '(rest pose)'), ...names.map((name) => element('option', '', name)));
       [...select.options].forEach((option, k) => (option.value = String(k - 1)));
@@ -181,6 +181,11 @@ export class MorphPanel {
   setTexture(u) {
     this.texture.value = String(u);
     this.textureChanged();
+  }
+
+  /** Says whether the view shows the morph (the characters otherwise). */
+  setViewShown(shown) {
+    this.show.checked = shown;
   }
 
   /** The JavaScript time per frame of the shown morph. */
