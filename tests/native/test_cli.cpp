@@ -113,10 +113,13 @@ TEST(Cli, CheckPairsPrintsTheMajorTreeOrRefusesNamingThePair) {
 
 TEST(Cli, AlignJsonHasTheContractFieldsAndWritesBothCharactersSpheres) {
   const std::string pairs = tempPath("root-and-head.json");
-  writeFile(pairs, R"({"pairs": [["Hips", "Body"], ["Head", "Head"]]})");
+  writeFile(pairs, R"({"pairs": [["Hips", "Hips"], ["Head", "Head"]]})");
   const std::string out = tempPath("aligned.glb");
   std::filesystem::remove(out);
-  CliRun r = run("align builtin:quadruped builtin:hexapod --pairs " + pairs + " --alpha 0.7 --json --spheres " + out);
+  // The page's default pair: the quadruped and hexapod by root and head took 77 s alone, too near
+  // run()'s 120 s guard on a loaded two-core machine; their alignment is covered by
+  // AlignCharacters and the corpus cases.
+  CliRun r = run("align builtin:biped builtin:quadruped --pairs " + pairs + " --alpha 0.7 --json --spheres " + out);
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   for (const char* key : {"major_spheres", "inverted_after_merge", "inverted_after_alignment", "boundary_gap_max",
@@ -134,7 +137,7 @@ TEST(Cli, AlignJsonHasTheContractFieldsAndWritesBothCharactersSpheres) {
   std::ifstream f(out, std::ios::binary);
   const std::string glb(std::istreambuf_iterator<char>(f), {});
   EXPECT_EQ(glb.substr(0, 4), "glTF");
-  for (const char* node : {"\"name\":\"A:Hips\"", "\"name\":\"B:Body\"", "\"name\":\"A:Head\"", "\"name\":\"B:Head\""})
+  for (const char* node : {"\"name\":\"A:Hips\"", "\"name\":\"B:Hips\"", "\"name\":\"A:Head\"", "\"name\":\"B:Head\""})
     EXPECT_NE(glb.find(node), std::string::npos) << node;
 }
 
