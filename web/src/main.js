@@ -240,9 +240,10 @@ function updateButtons() {
     spherePanels[side].setEnabled(coreReady && s.seg.state === 'ready' && s.sphere.state !== 'running');
   }
   distortionToggle.disabled = !SIDES.some((side) => sides[side].sphere.state === 'ready');
-  const coreFree = alignment.state !== 'running' && morph.state !== 'running';
-  alignPanel.setEnabled(coreReady && bothSegmented() && pendingLoads === 0 && coreFree);
-  morphPanel.setEnabled(coreReady && bothSegmented() && pendingLoads === 0 && coreFree);
+  // Align and Morph both keep the core busy for a while: one at a time.
+  const coreFree = coreReady && bothSegmented() && pendingLoads === 0 && alignment.state !== 'running' && morph.state !== 'running';
+  alignPanel.setEnabled(coreFree);
+  morphPanel.setEnabled(coreFree);
 }
 
 // ---- loading -----------------------------------------------------------------------------
