@@ -54,8 +54,11 @@ std::vector<uint8_t> morphGlb(const CommonMesh& mesh, const Character& a, const 
     for (std::size_t c = 0; c < corners; ++c) v.push_back(float(mb.triangleMaterial[c / 3]));
   }
   {
-    std::vector<float>& joints = attribute("_JOINTS_B", 4, true);
-    std::vector<float>& weights = attribute("_WEIGHTS_B", 4, false);
+    // Both made before either is referenced: a second push_back may move the first's vector.
+    attribute("_JOINTS_B", 4, true);
+    attribute("_WEIGHTS_B", 4, false);
+    std::vector<float>& joints = options.cornerAttributes[options.cornerAttributes.size() - 2].values;
+    std::vector<float>& weights = options.cornerAttributes.back().values;
     for (std::size_t c = 0; c < corners; ++c) {
       const int vtx = mesh.triangles[c / 3][c % 3];
       const int from = sideB.skin.offsets[vtx], n = std::min(4, sideB.skin.influenceCount(vtx));
