@@ -337,6 +337,26 @@ TEST(AlignBoneAxis, RecoversAKnownTwist) {
       }
 }
 
+TEST(AlignBoneAxis, SearchesOnlyItsWindow) {
+  // A twist inside the window is found as on the whole circle; one outside it is not: the answer
+  // is then the best angle of the window.
+  sm::BoneAxisOptions options;
+  options.window = kPi / 4;
+  for (const auto [loops, children] : std::initializer_list<std::pair<bool, bool>>{{true, true}, {true, false}, {false, true}}) {
+    const sm::BoneAxisRotation inside = sm::boneAxisRotation(twisted(-0.6, loops, children).input(), options);
+    EXPECT_NEAR(inside.angle, -0.6, 1e-6) << "loops " << loops << " children " << children;
+    const TwistedPair far = twisted(2.5, loops, children);
+    const sm::BoneAxisRotation outside = sm::boneAxisRotation(far.input(), options);
+    EXPECT_LE(std::abs(outside.angle), kPi / 4 + 1e-12);
+    const sm::BoneAxisCost cost(far.input(), options);
+    for (int i = 0; i <= 1000; ++i) EXPECT_LE(outside.cost, cost(-kPi / 4 + i * kPi / 2000) + 1e-12) << i;
+  }
+  options.window = 0;
+  EXPECT_THROW(sm::boneAxisRotation(sm::BoneAxisInput{}, options), sm::InputError);
+  options.window = 4;
+  EXPECT_THROW(sm::boneAxisRotation(sm::BoneAxisInput{}, options), sm::InputError);
+}
+
 TEST(AlignBoneAxis, Eq65ByHand) {
   // Loops at 0°, 90°, 180°, 270° on the equator, partners the loops themselves, B turned by 45°:
   // every vertex lies half-way between two of the other loop, whose partners' midpoint is 45° from

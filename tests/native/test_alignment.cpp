@@ -370,7 +370,7 @@ TEST(AlignCharacters, BuiltinBipedAndQuadrupedMergeAndAlignWithCoincidentBoundar
   const sm::MajorPairs& major = r.major;
   const sm::AlignOptions options;
   std::vector<std::string> stages;
-  const sm::Alignment al = sm::alignCharacters(pa, pb, major, options, [&](std::string_view stage, double) {
+  const sm::Alignment al = sm::alignCharacters(pa, pb, major, sm::placementOfB(major, a.skeleton, b.skeleton), options, [&](std::string_view stage, double) {
     if (stages.empty() || stages.back() != stage) stages.emplace_back(stage);
   });
   EXPECT_EQ(stages, (std::vector<std::string>{"merge A", "merge B", "align"}));
@@ -410,7 +410,7 @@ TEST(AlignCharacters, BuiltinBipedAndQuadrupedMergeAndAlignWithCoincidentBoundar
   // A single sphere has no hierarchy to align.
   sm::SphereParameterization single = pa;
   single.mode = sm::SphereParameterization::Mode::SingleSphere;
-  EXPECT_THROW(sm::alignCharacters(single, pb, major), sm::InputError);
+  EXPECT_THROW(sm::alignCharacters(single, pb, major, {}), sm::InputError);
 }
 
 }  // namespace
@@ -486,7 +486,7 @@ TEST(AlignCharacters, BuiltinQuadrupedAndHexapodByTheirFullPairingFile) {
   const sm::Pairing pairing = sm::pairingFromJson(nlohmann::json::parse(in), a.skeleton, b.skeleton);
   const sm::MajorPairs major = sm::validateMajorPairs(pairing, a, segA, b, segB);
   const sm::SphereParameterization pa = sm::parameterizeHierarchical(a, segA), pb = sm::parameterizeHierarchical(b, segB);
-  const sm::Alignment al = sm::alignCharacters(pa, pb, major);
+  const sm::Alignment al = sm::alignCharacters(pa, pb, major, sm::placementOfB(major, a.skeleton, b.skeleton));
   ASSERT_EQ(al.pairs.size(), 11u);
   expectAlignmentInvariants(al);
   // Stage 5 on it (issue 6, item 2): the common mesh of all eleven spheres.
@@ -530,7 +530,7 @@ TEST_P(AlignPairingFile, KeepsTheInvariants) {
   sm::AlignOptions options;
   options.piecewise = GetParam().piecewise;
   const sm::SphereParameterization pa = sm::parameterizeHierarchical(*a, segA), pb = sm::parameterizeHierarchical(*b, segB);
-  const sm::Alignment al = sm::alignCharacters(pa, pb, major, options);
+  const sm::Alignment al = sm::alignCharacters(pa, pb, major, sm::placementOfB(major, a->skeleton, b->skeleton), options);
   EXPECT_EQ(al.pairs.size(), pairing.pairs.size());
   EXPECT_EQ(al.piecewise, options.piecewise);
   expectAlignmentInvariants(al);

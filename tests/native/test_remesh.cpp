@@ -15,7 +15,7 @@
 #include "remesh/common_mesh.h"
 #include "remesh/common_simplify.h"
 #include "remesh/morph_metrics.h"
-#include "remesh/placement.h"
+#include "pairing/placement.h"
 #include "remesh/sphere_overlay.h"
 #include "sphere/spherical_geometry.h"
 #include "remesh_checks.h"
@@ -174,7 +174,7 @@ TEST(CommonMesh, BuiltinBipedAndQuadrupedByRootsAndHeadsIsOneClosedMeshExactAtBo
   const smtest::PreparedPair r =
       smtest::prepareBuiltinPair("biped", "quadruped", R"({"pairs": [["Hips", "Hips"], ["Head", "Head"]]})");
   const sm::SphereParameterization &pa = r.pa, &pb = r.pb;
-  const sm::Alignment al = sm::alignCharacters(pa, pb, r.major);
+  const sm::Alignment al = sm::alignCharacters(pa, pb, r.major, sm::placementOfB(r.major, r.a.skeleton, r.b.skeleton));
   std::vector<std::string> stages;
   const sm::CommonMesh cm = sm::buildCommonMesh(al, pa, pb, {}, [&](std::string_view stage, double) {
     if (stages.empty() || stages.back() != stage) stages.emplace_back(stage);

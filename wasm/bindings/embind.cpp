@@ -320,7 +320,8 @@ class Core {
     } catch (const sm::PairingError& e) {
       return json{{"ok", false}, {"error", e.what()}, {"pair", e.pair}}.dump();
     }
-    alignment_ = sm::alignCharacters(*a_.param, *b_.param, *checked, options, progressOf(progress));
+    alignment_ = sm::alignCharacters(*a_.param, *b_.param, *checked, sm::placementOfB(*checked, a.skeleton, b.skeleton), options,
+                                    progressOf(progress));
     return std::nullopt;
   }
   /// Option `key` of the options object `text`: a boolean, `fallback` when absent.

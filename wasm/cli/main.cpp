@@ -139,7 +139,7 @@ AlignedCharacters alignCharacters(const AlignArguments& x) {
   const sm::MajorPairs major = sm::validateMajorPairs(pairing, r.a, segA, r.b, segB);
   r.pa = sm::parameterizeHierarchical(r.a, segA);
   r.pb = sm::parameterizeHierarchical(r.b, segB);
-  r.alignment = sm::alignCharacters(r.pa, r.pb, major, x.options);
+  r.alignment = sm::alignCharacters(r.pa, r.pb, major, sm::placementOfB(major, r.a.skeleton, r.b.skeleton), x.options);
   return r;
 }
 

@@ -69,6 +69,7 @@ nlohmann::json alignmentToJson(const Alignment& alignment, const AlignOptions& o
           {"beta", options.boneAxis.beta},
           {"eq65_form", options.boneAxis.form == Eq65Form::Product ? "product" : "one_plus"},
           {"shield_layout", alignment.layout},
+          {"bone_axis_window", alignment.boneAxisWindow},
           {"major_spheres", alignment.pairs.size()},
           {"inverted_after_merge", alignment.invertedAfterMerge},
           {"inverted_after_alignment", alignment.invertedAfterAlignment},

@@ -1,5 +1,6 @@
 #include "align/bone_axis_rotation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -15,6 +16,7 @@ void BoneAxisOptions::validate() const {
   };
   require(alpha >= 0 && beta >= 0, "α and β must be >= 0");
   require(form == Eq65Form::Product || form == Eq65Form::OnePlus, "unknown Eq. 6.5 form");
+  require(window > 0 && window <= std::numbers::pi, "the search window must be in (0, π]");
   require(scanSteps >= 8, "scan steps must be >= 8");
   require(tolerance > 0, "tolerance must be > 0");
 }
@@ -84,15 +86,19 @@ BoneAxisRotation boneAxisRotation(const BoneAxisInput& input, const BoneAxisOpti
   out.determined = cost.hasLoops() || cost.hasChildren();
   if (!out.determined) return out;
 
-  const double step = 2 * std::numbers::pi / options.scanSteps;
+  // The whole circle: scanSteps angles from 0 (−π and π are one). A window: both ends included.
+  const bool circle = options.window >= std::numbers::pi;
+  const double step = 2 * options.window / options.scanSteps;
   double best = 0, bestCost = cost(0);
-  for (int i = 1; i < options.scanSteps; ++i) {
-    const double phi = i * step, c = cost(phi);
+  for (int i = circle ? 1 : 0; i <= options.scanSteps - (circle ? 1 : 0); ++i) {
+    const double phi = circle ? i * step : -options.window + i * step, c = cost(phi);
     if (c < bestCost) best = phi, bestCost = c;
   }
-  // Golden-section search in [best − step, best + step]; every evaluated angle may be the answer.
+  // Golden-section search in [best − step, best + step], inside the window; every evaluated angle
+  // may be the answer.
   const double g = (std::sqrt(5.0) - 1) / 2;
   double lo = best - step, hi = best + step;
+  if (!circle) lo = std::max(lo, -options.window), hi = std::min(hi, options.window);
   double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
   double f1 = cost(x1), f2 = cost(x2);
   auto consider = [&](double x, double f) {

@@ -27,12 +27,14 @@
 //                      sum, where Product weighs relative changes and a zero factor hides the other.
 // With no children (m = 0) the C factor is dropped; with no loops (p = q = 0), the P factor.
 //
-// Search: the cost at `scanSteps` angles evenly over [0, 2π), then golden-section search between
-// the neighbours of the best one, down to `tolerance`. The cost is continuous in φ but has kinks
+// Search: the cost at `scanSteps` angles evenly over [−window, window] (the whole circle when
+// window = π), then golden-section search between the neighbours of the best one, down to
+// `tolerance`. The cost is continuous in φ but has kinks
 // where a vertex passes one of the other loop, so no derivatives are used; the scan keeps the
 // search from a local minimum as long as the best basin is wider than two scan steps.
 #pragma once
 
+#include <numbers>
 #include <span>
 #include <vector>
 
@@ -50,7 +52,13 @@ struct BoneAxisOptions {
   /// left horse↔deer's loops turned by up to π against each other on their parent spheres, which
   /// no fold-free exact alignment could undo; OnePlus (the reference's own code) keeps both terms.
   Eq65Form form = Eq65Form::OnePlus;
-  int scanSteps = 720;       // angles scanned over [0, 2π), >= 8
+  /// R⊥ is searched over [−window, window] (rad, in (0, π]; π: the whole circle). Eq. 6.5 alone is
+  /// flat in φ about near-circular loops (an upper arm's, a shin's): its minima hundreds of degrees
+  /// apart differ by a few percent, and the lowest is as often the limb turned inside out. The
+  /// hierarchical alignment therefore searches about R_pat, the dress poses' answer
+  /// (AlignOptions::boneAxis), as Alg. 6 refines R_pat rather than replaces it.
+  double window = std::numbers::pi;
+  int scanSteps = 720;       // angles scanned over the window, >= 8
   double tolerance = 1e-10;  // rad, > 0: width of the golden-section bracket at which it stops
   /// Throws InputError naming the first option out of range.
   void validate() const;

@@ -337,7 +337,8 @@ void alignMerged(Alignment& out, const AlignOptions& options, const ProgressFn& 
       fb.insert(fb.end(), childB.begin(), childB.end());
       r = rootRotation(fa, fb, options.rootRotation).rotation;
     } else {
-      const Mat3 toAxis = Eigen::Quaterniond::FromTwoVectors(b, a).toRotationMatrix();
+      const Mat3 pat = A.frame.transpose() * out.placement.rotation * B.frame;  // R_pat
+      const Mat3 toAxis = minimalRotation(pat * b, a) * pat;
       const std::vector<Vec3> loopB = positions(B.sphere, B.parentLoop, toAxis);
       std::vector<Vec3> turnedB;
       for (const Vec3& c : childB) turnedB.push_back(toAxis * c);
@@ -609,37 +610,53 @@ void alignMerged(Alignment& out, const AlignOptions& options, const ProgressFn& 
 }  // namespace
 
 Alignment alignCharacters(const SphereParameterization& pa, const SphereParameterization& pb, const MajorPairs& major,
-                          const AlignOptions& options, const ProgressFn& progress) {
+                          const Similarity& placement, const AlignOptions& options, const ProgressFn& progress) {
   options.validate();
   const auto started = std::chrono::steady_clock::now();
-  const Alignment merged = mergeBoth(pa, pb, major, options, progress);
-  auto align = [&](bool layout) {
+  Alignment merged = mergeBoth(pa, pb, major, options, progress);
+  merged.placement = placement;
+  auto align = [&](bool layout, double window) {
     AlignOptions o = options;
     o.layout = layout;
+    o.boneAxis.window = window;
     Alignment out = merged;
+    out.boneAxisWindow = window;
     alignMerged(out, o, progress);
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     return out;
   };
-  if (!options.layout) return align(false);
-  // The spheres as stage 2 left them first (the quicker, when it goes through), and with the
-  // layout when that fails: stage 2 is chaotic (issue 4); the built-in quadruped↔hexapod's full
-  // pairing needs the layout, while the built-in biped↔quadruped by roots and heads goes through
-  // without it and, in the browser's build, not with it. The first failure is the one reported.
-  // Both start from one merge.
+  // The attempts, in order, all from one merge; the first that goes through is the answer, and
+  // the first failure is the one reported:
+  //  1. R⊥ within options.boneAxis.window of R_pat, the spheres as stage 2 left them: the limbs'
+  //     twist follows their 3D shape;
+  //  2. R⊥ anywhere on the circle, as Eq. 6.5 alone chooses it: the twist the parent spheres'
+  //     shield loops agree with. Stage 2 leaves those loops turned about their shields as it
+  //     pleases (issue 4), and where two sides' loops disagree by much, the geometric twist
+  //     cannot be reached without a fold (the built-in quadruped↔fox's root);
+  //  3. as 2, with the shields laid out first (the built-in quadruped↔hexapod's full pairing
+  //     needs it; the built-in biped↔quadruped by roots and heads goes through without it and, in
+  //     the browser's build, not with it).
+  // The piece-wise baseline searches no angle: 1 and 2 are one attempt there.
+  std::vector<std::pair<bool, double>> attempts;
+  const double circle = std::numbers::pi;
+  if (options.piecewise || options.boneAxis.window >= circle) {
+    attempts.push_back({false, options.boneAxis.window});
+  } else {
+    attempts.push_back({false, options.boneAxis.window});
+    attempts.push_back({false, circle});
+  }
+  if (options.layout) attempts.push_back({true, options.piecewise ? options.boneAxis.window : circle});
   std::exception_ptr first;
-  try {
-    return align(false);
-  } catch (const InvariantError&) {
-    first = std::current_exception();
-  } catch (const InputError&) {  // (a degenerate RBF system: boundary vertices a hair apart)
-    first = std::current_exception();
+  for (const auto& [layout, window] : attempts) {
+    try {
+      return align(layout, window);
+    } catch (const InvariantError&) {
+      if (!first) first = std::current_exception();
+    } catch (const InputError&) {  // (a degenerate RBF system: boundary vertices a hair apart)
+      if (!first) first = std::current_exception();
+    }
   }
-  try {
-    return align(true);
-  } catch (const std::exception&) {
-    std::rethrow_exception(first);
-  }
+  std::rethrow_exception(first);
 }
 
 }  // namespace sm

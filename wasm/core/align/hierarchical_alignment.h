@@ -7,11 +7,15 @@
 // of that pair (B's sphere is rotated; A's stays), parent before child (Alg. 6):
 //  - the root pair by Eq. 6.1 over the representative vertices of its paired children
 //    (root_rotation.h);
-//  - every other pair by R_pat = R_A,j,d · R_B,j,d⁻¹ — the identity on our spheres, which are
-//    already in their joints' dress-pose frames — then the rotation that takes B's bone axis (the
-//    axis of its parent loop's circle, the inscribed cone's) onto A's, so that both parent loops
-//    lie on one circle as the text assumes, then R⊥ about that axis minimizing Eq. 6.5
-//    (bone_axis_rotation.h) against the parent spheres as already aligned.
+//  - every other pair by R_pat = R_A,j,d · R_B,j,d⁻¹: each sphere is in its joint's dress-pose
+//    frame (a bind direction d is the sphere point frameᵀ·d), so a point x of B's sphere is, in A's
+//    sphere frame, frame_Aᵀ · R · frame_B · x, R taking B's bind space to A's (the placement's
+//    rotation, pairing/placement.h: the two characters need not face the same way, nor be rigged
+//    with the same bone rolls); then the smallest rotation that takes B's bone axis (the axis of
+//    its parent loop's circle, the inscribed cone's) so turned onto A's, so that both parent loops
+//    lie on one circle as the text assumes; then R⊥ about that axis minimizing Eq. 6.5
+//    (bone_axis_rotation.h) against the parent spheres as already aligned, within
+//    BoneAxisOptions::window of R_pat.
 //  - Piece-wise baseline (the reference's comparison, after Chen et al.): every pair on its own,
 //    by Eq. 6.1 over its own features — its bone axis and its paired children's representative
 //    vertices — with no R⊥ and no parent-space term.
@@ -32,8 +36,8 @@
 // follows the RBF field (exact_alignment.h), folds prevented, the boundary following the blend.
 // When one side of a sphere cannot reach its children's half-way loops without a fold, a point
 // nearer to that side is tried (the weight is reported); if none works, InvariantError names the
-// spheres. All this is first run on the spheres as merged, and only when that fails once more with
-// the layout (AlignOptions::layout).
+// spheres. All this is first run with R⊥ near R_pat on the spheres as merged, and only when that
+// fails with R⊥ anywhere, then with the layout too (AlignOptions::layout; alignCharacters).
 //
 // Known limit (issue 5): on the full hand-made pairings of tests/pairs some spheres still cannot
 // be aligned and this throws (see the issue notes for which and why).
@@ -43,6 +47,7 @@
 // sphere and on the child sphere.
 #pragma once
 
+#include <numbers>
 #include <vector>
 
 #include "align/bone_axis_rotation.h"
@@ -51,6 +56,7 @@
 #include "align/root_rotation.h"
 #include "align/shield_layout.h"
 #include "common/progress.h"
+#include "pairing/placement.h"
 #include "merge/sphere_merge.h"
 #include "pairing/major_pairs.h"
 #include "sphere/sphere_param.h"
@@ -58,7 +64,10 @@
 namespace sm {
 
 struct AlignOptions {
-  BoneAxisOptions boneAxis;  // α, β of Eq. 6.5 (defaults 0.8, 0.2) and the angle search
+  /// α, β of Eq. 6.5 (defaults 0.8, 0.2) and the angle search, within π/4 of R_pat: wide enough
+  /// for the twists Eq. 6.5 settles where it has a clear minimum (within 25° of R_pat on
+  /// cesium_man↔biped), narrow enough that no limb turns inside out.
+  BoneAxisOptions boneAxis{.window = std::numbers::pi / 4};
   RootRotationOptions rootRotation;
   bool piecewise = false;    // the piece-wise baseline instead of Alg. 6
   EmbedOptions merge;        // the progressive embedding that merges spheres (stage 3)
@@ -116,7 +125,11 @@ struct AlignedPair {
 
 struct Alignment {
   bool piecewise = false;
+  Similarity placement;  // B's bind space into A's, as given (R_pat's R; the morph places B by it)
   bool layout = false;  // whether the shields were laid out (only when the alignment without failed)
+  /// R⊥'s search window about R_pat that went through (rad; π: the whole circle, when the
+  /// geometric twist could not be reached; see alignCharacters).
+  double boneAxisWindow = std::numbers::pi;
   MajorPairs major;
   std::vector<AlignedPair> pairs;  // in MajorPairs::pairs order
   int invertedAfterMerge = 0;
@@ -127,11 +140,12 @@ struct Alignment {
 };
 
 /// Merges and aligns the spheres of `pa` (character A's hierarchical parameterization) and `pb`
-/// (B's) by `major` (validateMajorPairs on the same segmentations). Progress: stages "merge A",
-/// "merge B", "align" (fraction of pairs). Throws InputError for a single-sphere
+/// (B's) by `major` (validateMajorPairs on the same segmentations); `placement` takes B's bind
+/// space to A's (placementOfB on the same pairs). Progress: stages "merge A", "merge B", "align"
+/// (fraction of pairs). Throws InputError for a single-sphere
 /// parameterization or major pairs that do not fit the parameterizations; InvariantError if an
 /// invariant breaks.
 Alignment alignCharacters(const SphereParameterization& pa, const SphereParameterization& pb, const MajorPairs& major,
-                          const AlignOptions& options = {}, const ProgressFn& progress = {});
+                          const Similarity& placement, const AlignOptions& options = {}, const ProgressFn& progress = {});
 
 }  // namespace sm

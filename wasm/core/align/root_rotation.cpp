@@ -1,7 +1,6 @@
 #include "align/root_rotation.h"
 
 #include <Eigen/Eigenvalues>
-#include <Eigen/SVD>
 #include <cmath>
 #include <vector>
 
@@ -39,38 +38,15 @@ bool allParallel(std::span<const Vec3> v) {
   return true;
 }
 
-// The smallest rotation taking unit vector `from` onto unit vector `to` (a half turn about an
-// axis orthogonal to both when they are antipodal).
-Mat3 minimalRotation(const Vec3& from, const Vec3& to) {
-  return Quat::FromTwoVectors(from, to).normalized().toRotationMatrix();
-}
-
 Mat3 expRotation(const Vec3& omega) {
   const double angle = omega.norm();
   if (!(angle > 0)) return Mat3::Identity();
   return Eigen::AngleAxisd(angle, omega / angle).toRotationMatrix();
 }
 
-// The nearest proper rotation, through a unit quaternion: products of steps drift off SO(3).
-Mat3 orthonormalized(const Mat3& r) { return Quat(r).normalized().toRotationMatrix(); }
-
 }  // namespace
 
 // Step 1 (see the header).
-Mat3 chordRotation(std::span<const Vec3> a, std::span<const Vec3> b) {
-  Mat3 h = Mat3::Zero();
-  for (size_t j = 0; j < a.size(); ++j) h += b[j] * a[j].transpose();
-  const Eigen::JacobiSVD<Mat3> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const Vec3 s = svd.singularValues();
-  const Mat3& u = svd.matrixU();
-  const Mat3& v = svd.matrixV();
-  if (!(s[0] > 0)) return Mat3::Identity();  // pairs cancel out (e.g. b, a and b, −a)
-  if (s[1] <= 1e-12 * s[0]) return minimalRotation(u.col(0), v.col(0));
-  const Vec3 d(1, 1, (v * u.transpose()).determinant() < 0 ? -1 : 1);
-  return orthonormalized(v * d.asDiagonal() * u.transpose());
-}
-
-
 RootRotation rootRotation(std::span<const Vec3> a, std::span<const Vec3> b, const RootRotationOptions& options) {
   static const char* where = "root rotation (Eq. 6.1)";
   options.validate();

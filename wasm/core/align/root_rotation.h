@@ -56,12 +56,6 @@ struct RootRotation {
 /// InputError otherwise, naming the vector. Cost: O(m) per Gauss–Newton step, a few steps.
 RootRotation rootRotation(std::span<const Vec3> a, std::span<const Vec3> b, const RootRotationOptions& options = {});
 
-/// Wahba's problem (step 1, as Kabsch solves it): the proper rotation r minimizing
-/// Σ |a_j − r·b_j|², by an SVD of H = Σ b aᵀ; when H has rank <= 1 (the pairs fix one direction),
-/// the minimal rotation taking H's leading direction of B onto A's; the identity when H = 0.
-/// Also for points about their centroids (remesh/placement.h). No input checks. Cost: O(m).
-Mat3 chordRotation(std::span<const Vec3> a, std::span<const Vec3> b);
-
 /// The objective of Eq. 6.1: (1/m) Σ arc(a_j, r·b_j)² (rad²; 0 when m = 0). No input checks.
 double rootRotationCost(std::span<const Vec3> a, std::span<const Vec3> b, const Mat3& r);
 

@@ -28,4 +28,23 @@ Transform Transform::fromMatrix(const Mat4& m) {
   return t;
 }
 
+Mat3 minimalRotation(const Vec3& from, const Vec3& to) {
+  return Quat::FromTwoVectors(from, to).normalized().toRotationMatrix();
+}
+
+Mat3 orthonormalized(const Mat3& r) { return Quat(r).normalized().toRotationMatrix(); }
+
+Mat3 chordRotation(std::span<const Vec3> a, std::span<const Vec3> b) {
+  Mat3 h = Mat3::Zero();
+  for (size_t j = 0; j < a.size(); ++j) h += b[j] * a[j].transpose();
+  const Eigen::JacobiSVD<Mat3> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Vec3 s = svd.singularValues();
+  const Mat3& u = svd.matrixU();
+  const Mat3& v = svd.matrixV();
+  if (!(s[0] > 0)) return Mat3::Identity();  // pairs cancel out (e.g. b, a and b, −a)
+  if (s[1] <= 1e-12 * s[0]) return minimalRotation(u.col(0), v.col(0));
+  const Vec3 d(1, 1, (v * u.transpose()).determinant() < 0 ? -1 : 1);
+  return orthonormalized(v * d.asDiagonal() * u.transpose());
+}
+
 }  // namespace sm

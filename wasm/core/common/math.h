@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <span>
 
 namespace sm {
 
@@ -32,5 +33,19 @@ struct Transform {
 inline Vec3 transformPoint(const Mat4& m, const Vec3& p) {
   return m.topLeftCorner<3, 3>() * p + m.topRightCorner<3, 1>();
 }
+
+/// The smallest rotation taking unit vector `from` onto unit vector `to` (a half turn about an
+/// axis orthogonal to both when they are antipodal).
+Mat3 minimalRotation(const Vec3& from, const Vec3& to);
+
+/// The nearest proper rotation, through a unit quaternion (products of rotations drift off SO(3)).
+Mat3 orthonormalized(const Mat3& r);
+
+/// Wahba's problem (as Kabsch solves it): the proper rotation r minimizing Σ |a_j − r·b_j|², by
+/// an SVD of H = Σ b aᵀ; when H has rank <= 1 (the pairs fix one direction), the minimal rotation
+/// taking H's leading direction of B onto A's; the identity when H = 0. For unit vectors (Eq. 6.1's
+/// first step, align/root_rotation.h) and for points about their centroids (pairing/placement.h).
+/// No input checks. Cost: O(m).
+Mat3 chordRotation(std::span<const Vec3> a, std::span<const Vec3> b);
 
 }  // namespace sm

@@ -11,7 +11,7 @@
 // B's skeleton, clips, materials, textures and images are B itself, exported whole as GLB and
 // stored in one bufferView: asset.extras.spheremorph.b_glb is its index. asset.extras.spheremorph
 // also holds "morph_version" (1), "common_vertices", "common_triangles" and B's placement in A's
-// frame (remesh/placement.h): "b_scale", "b_rotation_x" … "b_rotation_w" (a unit quaternion),
+// frame (pairing/placement.h): "b_scale", "b_rotation_x" … "b_rotation_w" (a unit quaternion),
 // "b_translation_x" … "b_translation_z" — placed B = scale · rotation · B + translation.
 #pragma once
 
@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "remesh/common_mesh.h"
-#include "remesh/placement.h"
+#include "pairing/placement.h"
 
 namespace sm {
 

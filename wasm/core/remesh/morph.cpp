@@ -23,7 +23,7 @@ Morph morphCharacters(const Alignment& alignment, const Character& a, const Sphe
   report(progress, "measure", 0);
   m.exactness = measureExactness(m.common, a, b);
   report(progress, "measure", 0.5);
-  m.placement = placementOfB(alignment.major, a.skeleton, b.skeleton);
+  m.placement = alignment.placement;
   std::vector<Vec3> placedB;
   placedB.reserve(m.common.positionB.size());
   for (const Vec3& p : m.common.positionB) placedB.push_back(m.placement.apply(p));
@@ -52,6 +52,9 @@ nlohmann::json morphToJson(const Morph& m, const Alignment& alignment) {
                      {"seam_vertices", s.seamVertices},       {"seconds", s.seconds}};
   }
   j["major_spheres"] = alignment.pairs.size();
+  // Which of alignCharacters' attempts went through.
+  j["bone_axis_window"] = alignment.boneAxisWindow;
+  j["shield_layout"] = alignment.layout;
   return j;
 }
 

@@ -14,7 +14,7 @@
 #include "remesh/common_mesh_json.h"
 #include "remesh/common_simplify.h"
 #include "remesh/morph_metrics.h"
-#include "remesh/placement.h"
+#include "pairing/placement.h"
 
 namespace sm {
 

@@ -1,9 +1,8 @@
-#include "remesh/placement.h"
+#include "pairing/placement.h"
 
 #include <cmath>
 #include <vector>
 
-#include "align/root_rotation.h"
 #include "common/error.h"
 
 namespace sm {

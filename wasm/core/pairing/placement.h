@@ -1,6 +1,6 @@
 // Placement of B in A's frame before the morph (issue 6, item 3): the similarity — rotation,
 // uniform scale, translation — that best fits B's paired joints' dress positions onto A's
-// (least squares, Umeyama 1991; the rotation is Wahba's, align/root_rotation.h's chordRotation), so that characters of different size and facing morph without
+// (least squares, Umeyama 1991; the rotation is Wahba's, common/math.h's chordRotation), so that characters of different size and facing morph without
 // spinning or shrinking through nothing.
 //
 // With fewer than three pairs, or pairs on one line (the roots and heads of two characters), the
