@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <optional>
 #include <numbers>
@@ -21,6 +22,7 @@
 #include "pairing/major_pairs.h"
 #include "pairing/suggest_pairs.h"
 #include "remesh/common_mesh.h"
+#include "remesh/morph.h"
 #include "segment/segment.h"
 #include "sphere/parameterize.h"
 #include "sphere/progressive_mesh.h"
@@ -536,6 +538,31 @@ TEST_P(AlignPairingFile, KeepsTheInvariants) {
   expectAlignmentInvariants(al);
   // Stage 5 on every aligned test pair (issue 6, item 2).
   smtest::expectCommonMeshInvariants(sm::buildCommonMesh(al, pa, pb), *a, pa, *b, pb);
+}
+
+// Issue 6, item 5 on cesium_man↔biped by its hand pairing (corpus): two rigs with different bone
+// rolls. With R⊥ started from R_pat (the dress poses, B placed in A's frame) and kept near it, the
+// geometric attempt goes through and the morph distorts less (Eq. 7.3 at u = ½) than the
+// piece-wise baseline's (measured unsimplified: 0.442 against 0.524).
+TEST(AlignCharacters, CesiumManToBipedHierarchicalMorphDistortsLessThanPiecewise) {
+  const std::optional<sm::Character> a = smtest::characterByStem("cesium_man"), b = smtest::characterByStem("biped");
+  SM_REQUIRE_CORPUS(std::string(a ? "present" : ""));
+  const sm::Segmentation segA = sm::segmentCharacter(*a), segB = sm::segmentCharacter(*b);
+  std::ifstream in(std::string(SM_PAIRS_DIR) + "/cesium_man-biped.json");
+  ASSERT_TRUE(in);
+  const sm::Pairing pairing = sm::pairingFromJson(nlohmann::json::parse(in), a->skeleton, b->skeleton);
+  const sm::MajorPairs major = sm::validateMajorPairs(pairing, *a, segA, *b, segB);
+  const sm::SphereParameterization pa = sm::parameterizeHierarchical(*a, segA), pb = sm::parameterizeHierarchical(*b, segB);
+  double epsilon[2];
+  for (const bool piecewise : {false, true}) {
+    sm::AlignOptions options;
+    options.piecewise = piecewise;
+    const sm::Alignment al = sm::alignCharacters(pa, pb, major, sm::placementOfB(major, a->skeleton, b->skeleton), options);
+    if (!piecewise) EXPECT_NEAR(al.boneAxisWindow, kPi / 4, 1e-15);  // the first attempt went through
+    epsilon[piecewise] = sm::morphCharacters(al, *a, pa, *b, pb, {}).figures.sizeShapeMeanU05;
+  }
+  std::printf("cesium_man-biped: ε at u = ½ hierarchical %.4f, piece-wise %.4f\n", epsilon[0], epsilon[1]);
+  EXPECT_LT(epsilon[0], epsilon[1]);
 }
 
 INSTANTIATE_TEST_SUITE_P(Corpus, AlignPairingFile,
