@@ -632,19 +632,14 @@ Alignment alignCharacters(const SphereParameterization& pa, const SphereParamete
   //  2. R⊥ anywhere on the circle, as Eq. 6.5 alone chooses it: the twist the parent spheres'
   //     shield loops agree with. Stage 2 leaves those loops turned about their shields as it
   //     pleases (issue 4), and where two sides' loops disagree by much, the geometric twist
-  //     cannot be reached without a fold (the built-in quadruped↔fox's root);
+  //     cannot be reached without a fold (quadruped↔fox's root);
   //  3. as 2, with the shields laid out first (the built-in quadruped↔hexapod's full pairing
   //     needs it; the built-in biped↔quadruped by roots and heads goes through without it and, in
   //     the browser's build, not with it).
   // The piece-wise baseline searches no angle: 1 and 2 are one attempt there.
-  std::vector<std::pair<bool, double>> attempts;
   const double circle = std::numbers::pi;
-  if (options.piecewise || options.boneAxis.window >= circle) {
-    attempts.push_back({false, options.boneAxis.window});
-  } else {
-    attempts.push_back({false, options.boneAxis.window});
-    attempts.push_back({false, circle});
-  }
+  std::vector<std::pair<bool, double>> attempts = {{false, options.boneAxis.window}};
+  if (!options.piecewise && options.boneAxis.window < circle) attempts.push_back({false, circle});
   if (options.layout) attempts.push_back({true, options.piecewise ? options.boneAxis.window : circle});
   std::exception_ptr first;
   for (const auto& [layout, window] : attempts) {
