@@ -248,7 +248,7 @@ class Core {
       const sm::ProgressFn report = progressOf(progress);
       const sm::Morph m = sm::morphCharacters(*alignment_, a, pa, b, pb, morphOptions, report);
       sm::report(report, "write", 0);
-      std::vector<uint8_t> glb = sm::morphGlb(m.common, a, pa, b, pb, m.placement);
+      std::vector<uint8_t> glb = sm::morphGlb(m.common, a, pa, b, pb, alignment_->placement);
       sm::report(report, "write", 1);
       json j = sm::morphToJson(m, *alignment_);
       j["mode"] = options.piecewise ? "piecewise" : "hierarchical";

@@ -258,7 +258,7 @@ int run(const std::vector<std::string>& args) {
     morphOptions.simplify = simplify;
     const sm::Morph morph = sm::morphCharacters(alignment, a, pa, b, pb, morphOptions);
     nlohmann::json j = sm::morphToJson(morph, alignment);
-    if (!output.empty()) sm::writeFileBytes(sm::morphGlb(morph.common, a, pa, b, pb, morph.placement), output);
+    if (!output.empty()) sm::writeFileBytes(sm::morphGlb(morph.common, a, pa, b, pb, alignment.placement), output);
     j["mode"] = options.piecewise ? "piecewise" : "hierarchical";
     j["align_seconds"] = alignment.seconds;
     j["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();

@@ -86,12 +86,14 @@ BoneAxisRotation boneAxisRotation(const BoneAxisInput& input, const BoneAxisOpti
   out.determined = cost.hasLoops() || cost.hasChildren();
   if (!out.determined) return out;
 
-  // The whole circle: scanSteps angles from 0 (−π and π are one). A window: both ends included.
+  // The whole circle: scanSteps angles from 0 (−π and π are one). A window: from −window to
+  // window, both ends included.
   const bool circle = options.window >= std::numbers::pi;
-  const double step = 2 * options.window / options.scanSteps;
+  const double step = 2 * options.window / options.scanSteps, start = circle ? 0 : -options.window;
+  const int angles = circle ? options.scanSteps : options.scanSteps + 1;
   double best = 0, bestCost = cost(0);
-  for (int i = circle ? 1 : 0; i <= options.scanSteps - (circle ? 1 : 0); ++i) {
-    const double phi = circle ? i * step : -options.window + i * step, c = cost(phi);
+  for (int i = 0; i < angles; ++i) {
+    const double phi = start + i * step, c = cost(phi);
     if (c < bestCost) best = phi, bestCost = c;
   }
   // Golden-section search in [best − step, best + step], inside the window; every evaluated angle

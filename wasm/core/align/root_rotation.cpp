@@ -46,7 +46,6 @@ Mat3 expRotation(const Vec3& omega) {
 
 }  // namespace
 
-// Step 1 (see the header).
 RootRotation rootRotation(std::span<const Vec3> a, std::span<const Vec3> b, const RootRotationOptions& options) {
   static const char* where = "root rotation (Eq. 6.1)";
   options.validate();

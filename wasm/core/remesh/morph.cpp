@@ -23,10 +23,9 @@ Morph morphCharacters(const Alignment& alignment, const Character& a, const Sphe
   report(progress, "measure", 0);
   m.exactness = measureExactness(m.common, a, b);
   report(progress, "measure", 0.5);
-  m.placement = alignment.placement;
   std::vector<Vec3> placedB;
   placedB.reserve(m.common.positionB.size());
-  for (const Vec3& p : m.common.positionB) placedB.push_back(m.placement.apply(p));
+  for (const Vec3& p : m.common.positionB) placedB.push_back(alignment.placement.apply(p));
   m.figures = measureMorph(m.common.positionA, placedB, m.common.triangles);
   report(progress, "measure", 1);
   return m;
@@ -41,7 +40,7 @@ nlohmann::json morphToJson(const Morph& m, const Alignment& alignment) {
   j["size_shape_by_u"] = f.sizeShapeMean;
   j["inverted_by_u"] = f.inverted;
   j["measured_triangles"] = f.measuredTriangles;
-  const Similarity& p = m.placement;
+  const Similarity& p = alignment.placement;
   j["placement"] = {{"scale", p.scale},
                     {"rotation_angle", Eigen::AngleAxisd(p.rotation).angle()},
                     {"translation", {p.translation.x(), p.translation.y(), p.translation.z()}}};

@@ -1,7 +1,7 @@
 // The morph of two aligned characters (issue 6): the common mesh of their aligned spheres
-// (common_mesh.h), optionally simplified (common_simplify.h), B placed in A's frame
-// (placement.h), and its figures — exactness of both sides (common_mesh_json.h) and Eq. 7.3 over
-// the bind-pose morph (morph_metrics.h). What `spheremorph morph` and the page's Morph share.
+// (common_mesh.h), optionally simplified (common_simplify.h), B placed in A's frame by the
+// alignment's placement (Alignment::placement), and its figures — exactness of both sides
+// (common_mesh_json.h) and Eq. 7.3 over the bind-pose morph (morph_metrics.h). What `spheremorph morph` and the page's Morph share.
 #pragma once
 
 #include <optional>
@@ -14,7 +14,6 @@
 #include "remesh/common_mesh_json.h"
 #include "remesh/common_simplify.h"
 #include "remesh/morph_metrics.h"
-#include "pairing/placement.h"
 
 namespace sm {
 
@@ -28,7 +27,6 @@ struct MorphOptions {
 struct Morph {
   CommonMesh common;
   std::optional<SimplifyStats> simplified;  // with MorphOptions::simplify
-  Similarity placement;                     // B into A's frame
   CommonMeshExactness exactness;
   MorphFigures figures;                     // B placed
 };
