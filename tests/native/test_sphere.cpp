@@ -19,6 +19,7 @@
 #include "sphere/kernel_search.h"
 #include "sphere/parameterize.h"
 #include "sphere/segment_sphere_mesh.h"
+#include "sphere/shield_untwist.h"
 #include "sphere/sphere_check.h"
 #include "sphere/sphere_json.h"
 #include "sphere/spherical_geometry.h"
@@ -349,6 +350,53 @@ TEST(SphereSingle, BaselineIsBijectiveAndTheHierarchyBeatsIt) {
   EXPECT_GT(hier.totals.areaWithin2, single.totals.areaWithin2);
 }
 
+// Stage 2 leaves child loops turned about their shields at random (shield_untwist.h); on the
+// built-in biped, untwisting turns them back to their 3D twist, keeps every sphere bijective and
+// leaves better spheres (Eq. 7.1 and 7.2 lower) than the same run without it.
+TEST(SphereUntwist, TurnsTheBipedsLimbLoopsBackAndImprovesItsSpheres) {
+  const sm::Character c = sm::builtinCharacter("biped").make();
+  const sm::Segmentation seg = sm::segmentCharacter(c);
+  sm::SphereParamOptions off;
+  off.untwist.enabled = false;
+  const sm::SphereParameterization before = sm::parameterizeHierarchical(c, seg, off);
+  const sm::SphereParameterization after = sm::parameterizeHierarchical(c, seg);
+  ASSERT_EQ(before.spheres.size(), after.spheres.size());
+
+  // The twist is the loop's turn on the sphere: turning the whole sphere about a shield's centre
+  // adds exactly that angle to its twist.
+  int untwisted = 0;
+  for (std::size_t i = 0; i < before.spheres.size(); ++i) {
+    const sm::SegmentSphere& s = before.spheres[i];
+    const std::vector<double> twist = sm::shieldTwists(s);
+    ASSERT_EQ(twist.size(), s.shields.size());
+    EXPECT_EQ(s.figures.shieldTwistBefore, 0);  // nothing turned, nothing recorded
+    if (s.shields.empty()) continue;
+    sm::SegmentSphere turned = s;
+    const sm::Vec3 centre = s.shieldCentre(s.shields[0]);
+    for (sm::Vec3& x : turned.sphere) x = Eigen::AngleAxisd(0.7, centre) * x;
+    EXPECT_NEAR(std::remainder(sm::shieldTwists(turned)[0] - twist[0] - 0.7, 2 * kPi), 0, 1e-9) << "segment " << i;
+
+    const sm::SegmentSphere& u = after.spheres[i];
+    EXPECT_TRUE(sm::isBijective(u)) << "segment " << i;
+    double largest = 0;
+    for (double t : twist) largest = std::max(largest, std::abs(t));
+    if (s.cap < 0) {  // the root's shields are left (ShieldUntwistOptions::root)
+      EXPECT_EQ(u.figures.shieldTwistBefore, 0);
+      continue;
+    }
+    EXPECT_NEAR(u.figures.shieldTwistBefore, largest, 1e-12) << "segment " << i;
+    EXPECT_LE(u.figures.shieldTwistAfter, u.figures.shieldTwistBefore + 1e-9) << "segment " << i;
+    untwisted += largest > 0.5 && u.figures.shieldTwistAfter < sm::ShieldUntwistOptions{}.tolerance;
+  }
+  std::printf("biped: %d limb spheres untwisted from over 0.5 rad; angle %.4f -> %.4f, area median %.4f -> %.4f\n",
+              untwisted, before.totals.angleMeanAbs, after.totals.angleMeanAbs, before.totals.areaMedianAbs,
+              after.totals.areaMedianAbs);
+  EXPECT_GE(untwisted, 6);
+  EXPECT_LT(after.totals.angleMeanAbs, before.totals.angleMeanAbs);
+  EXPECT_LT(after.totals.areaMedianAbs, before.totals.areaMedianAbs);
+  EXPECT_EQ(after.totals.inverted, 0);
+}
+
 TEST(SphereErrors, SingleSphereRefusesAMultiPieceCharacter) {
   const std::string path = smtest::corpusFile("spider.glb");
   SM_REQUIRE_CORPUS(path);
@@ -363,6 +411,14 @@ TEST(SphereErrors, OptionsOutOfRangeNameTheOption) {
     FAIL();
   } catch (const sm::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("ratio"), std::string::npos);
+  }
+  sm::SphereParamOptions u;
+  u.untwist.maxStep = 0;
+  try {
+    u.validate();
+    FAIL();
+  } catch (const sm::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("maxStep"), std::string::npos);
   }
 }
 

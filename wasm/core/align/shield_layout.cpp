@@ -15,23 +15,8 @@ namespace {
 
 using Role = SegmentSphere::VertexRole;
 
-// The least triangleThinness over the triangles: a step must not leave a needle that a later
-// rounding (the rotation into the pair's frame) could flip.
-double thinnest(const SegmentSphere& s) {
-  double q = 1;
-  for (const auto& t : s.triangles) q = std::min(q, triangleThinness(s.sphere[t[0]], s.sphere[t[1]], s.sphere[t[2]]));
-  return q;
-}
-
-// The normalized mean of the shield's loop.
-Vec3 shieldCentre(const SegmentSphere& s, const SegmentSphere::Shield& shield) {
-  Vec3 c = Vec3::Zero();
-  for (int v : shield.loop) c += s.sphere[v];
-  return c.norm() > 1e-12 ? Vec3(c.normalized()) : s.sphere[shield.representative];
-}
-
 double shieldRadius(const SegmentSphere& s, const SegmentSphere::Shield& shield) {
-  const Vec3 c = shieldCentre(s, shield);
+  const Vec3 c = s.shieldCentre(shield);
   double r = 0;
   for (int v : shield.loop) r = std::max(r, arcLength(c, s.sphere[v]));
   return r;
@@ -124,7 +109,7 @@ ShieldLayoutStats layOutShields(SegmentSphere& s, std::span<const Vec3> targets,
   fattenNeedles(s, fixed, 1e-9);
   const ProgressiveMesh mesh(V, s.triangles);
   const std::vector<Role> roles = s.vertexRole;
-  const double floor = std::min(thinnest(s), 1e-9);  // (no step makes the thinnest triangle thinner)
+  const double floor = std::min(thinnestTriangle(s), 1e-9);  // (no step makes the thinnest triangle thinner)
   std::vector<Vec3> saved;
   // Shrink: every shield's loop towards its representative copy (moved first to the middle of its
   // kernel), radially (the loop is star-shaped about the copy, so it stays so), in steps, each
@@ -151,7 +136,7 @@ ShieldLayoutStats layOutShields(SegmentSphere& s, std::span<const Vec3> targets,
           const double to = std::max(options.shrinkRadius, factor * r);
           s.sphere[v] = (std::cos(to) * c + std::sin(to) * t).normalized();
         }
-        ok = thinnest(s) >= floor && isBijective(s);
+        ok = thinnestTriangle(s) >= floor && isBijective(s);
         if (!ok) s.sphere = saved;
       }
       if (!ok) break;
@@ -200,7 +185,7 @@ ShieldLayoutStats layOutShields(SegmentSphere& s, std::span<const Vec3> targets,
           }
           s.sphere[v] = w > 0 ? Vec3((Eigen::AngleAxisd(w * step, axis) * saved[v]).normalized()) : saved[v];
         }
-        if (thinnest(s) >= floor && isBijective(s)) break;
+        if (thinnestTriangle(s) >= floor && isBijective(s)) break;
         s.sphere = saved;
         if (tries == options.halvings) step = 0;
       }

@@ -30,6 +30,7 @@ void SphereParamOptions::validate() const {
   require(r.areaWeight >= 0 && r.tolerance >= 0 && r.settled >= 0 && r.margin >= 0, "relaxation weights >= 0");
   require(r.areaFloor >= 0 && r.areaFloor < 1, "relaxation area floor in [0, 1)");
   require(r.overRelaxation >= 1 && r.overRelaxation < 2, "over-relaxation in [1, 2)");
+  untwist.validate();
 }
 
 namespace {
@@ -53,6 +54,14 @@ void parameterizeSphere(SegmentSphere& sphere, const Skeleton& skeleton, const S
     if (progress) progress(0.3 + 0.7 * f);
   });
   SM_ASSERT(mesh.triangles() == sphere.triangles, "embedding restores the full mesh");
+  const ShieldUntwistStats untwisted = untwistShields(sphere, options.untwist);
+  sphere.figures.shieldTwistBefore = untwisted.before;
+  sphere.figures.shieldTwistAfter = untwisted.after;
+  if (untwisted.rounds > 0) {
+    DistortionRelaxOptions relax = options.embed.relax;
+    if (relax.maxSweeps > 0) relax.maxSweeps = options.embed.finalRelaxSweeps;
+    relaxDistortion(sphere, mesh, relax);
+  }
   requireBijective(sphere, nullptr, "at the end");
   sphere.representativeSource = sphere.representative >= 0 ? sphere.vertexSource[sphere.representative] : -1;
   sphere.figures.seconds = since(t0);

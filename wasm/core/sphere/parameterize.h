@@ -6,7 +6,8 @@
 // (base_shape.h: cone or tetrahedron, in the joint's dress-pose frame) and embedded back vertex
 // by vertex (embed.h: kernel sampling by Eq. 5.2, AMSE re-optimization by Alg. 4–5 at vertex
 // counts on a geometric progression). Before that, chords of parent loops are split
-// (split_chords.h). The single-sphere baseline runs the same progressive embedding on the whole
+// (split_chords.h); after it, each non-root sphere's child loops are turned about their shields to
+// their 3D twist, which the embedding leaves to chance, and relaxed again (shield_untwist.h). The single-sphere baseline runs the same progressive embedding on the whole
 // character as one root sphere.
 //
 // Invariant: every sphere is bijective (sphere_check.h) — checked after every insertion and
@@ -18,6 +19,7 @@
 #include "segment/segmentation.h"
 #include "sphere/decimate.h"
 #include "sphere/embed.h"
+#include "sphere/shield_untwist.h"
 #include "sphere/sphere_param.h"
 
 namespace sm {
@@ -25,6 +27,9 @@ namespace sm {
 struct SphereParamOptions {
   DecimateOptions decimate;
   EmbedOptions embed;
+  /// After the embedding: each child loop turned about its shield to its 3D twist, then the
+  /// relaxation again at full resolution (shield_untwist.h).
+  ShieldUntwistOptions untwist;
   /// Throws InputError naming the first option out of range.
   void validate() const;
 };

@@ -43,6 +43,12 @@ double triangleThinness(const Vec3& a, const Vec3& b, const Vec3& c) {
   return a.dot(b.cross(c)) / longest;
 }
 
+double thinnestTriangle(const SegmentSphere& s) {
+  double q = 1;
+  for (const auto& t : s.triangles) q = std::min(q, triangleThinness(s.sphere[t[0]], s.sphere[t[1]], s.sphere[t[2]]));
+  return q;
+}
+
 void requireBijective(const SegmentSphere& sphere, const ProgressiveMesh* mesh, const std::string& when) {
   const int inverted = countInverted(sphere, mesh);
   const double cover = coverage(sphere, mesh);

@@ -24,6 +24,9 @@ bool isBijective(const SegmentSphere& sphere, const ProgressiveMesh* mesh = null
 /// degenerate). Rounding (a rotation of the sphere) can flip a triangle whose value is near 0.
 double triangleThinness(const Vec3& a, const Vec3& b, const Vec3& c);
 
+/// The least triangleThinness over the triangles of `sphere` (1 if it has none). Cost: O(F).
+double thinnestTriangle(const SegmentSphere& sphere);
+
 /// Throws InvariantError naming `when` if the embedding is not bijective.
 void requireBijective(const SegmentSphere& sphere, const ProgressiveMesh* mesh, const std::string& when);
 

@@ -17,6 +17,8 @@ nlohmann::json sphereParameterizationToJson(const SphereParameterization& p, con
                        {"area_median_abs", f.areaMedianAbs},
                        {"angle_mean_abs", f.angleMeanAbs},
                        {"fallback_insertions", f.fallbackInsertions},
+                       {"shield_twist_before", f.shieldTwistBefore},
+                       {"shield_twist_after", f.shieldTwistAfter},
                        {"seconds", f.seconds}});
   }
   const SphereFigures& t = p.totals;
@@ -28,6 +30,8 @@ nlohmann::json sphereParameterizationToJson(const SphereParameterization& p, con
           {"area_median_abs", t.areaMedianAbs},
           {"angle_mean_abs", t.angleMeanAbs},
           {"fallback_insertions", t.fallbackInsertions},
+          {"shield_twist_before", t.shieldTwistBefore},
+          {"shield_twist_after", t.shieldTwistAfter},
           {"chords_split", p.chordsSplit},
           {"triangles", t.ownTriangles},
           {"seconds", p.seconds},

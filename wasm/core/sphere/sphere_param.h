@@ -32,6 +32,8 @@ struct SphereFigures {
   double angleMeanAbs = 0;   // mean |Eq. 7.1| over own triangles' corners
   int ownTriangles = 0;
   int fallbackInsertions = 0;  // insertions whose kernel held no valid sample (see embed.h)
+  double shieldTwistBefore = 0;  // rad: the largest |twist| of a shield after the embedding (shield_untwist.h)
+  double shieldTwistAfter = 0;   // … and after untwisting (0 where nothing was turned)
   double seconds = 0;
 };
 
@@ -84,6 +86,12 @@ struct SegmentSphere {
                          std::to_string(childSegment));
   }
   const Shield& shieldOf(int childSegment) const { return shields[shieldIndex(childSegment)]; }
+  /// The normalized mean of a shield's loop on the sphere (its copy's place if that mean is 0).
+  Vec3 shieldCentre(const Shield& shield) const {
+    Vec3 c = Vec3::Zero();
+    for (int v : shield.loop) c += sphere[v];
+    return c.norm() > 1e-12 ? Vec3(c.normalized()) : sphere[shield.representative];
+  }
   Shield& shieldOf(int childSegment) { return shields[shieldIndex(childSegment)]; }
 
   /// Vertices that decimation may remove and the embedding may move: the segment's own and the
