@@ -506,6 +506,9 @@ struct PairingCase {
   const char* name;
   bool piecewise;
   bool suggested = false;  // suggest-pairs' pairing (fitted to the segment trees, as the CLI's) instead of the file's
+  /// R⊥ found near R_pat (the first attempts of alignCharacters, the limbs' twist following their
+  /// 3D shape) rather than anywhere on the circle: measured so, and kept so.
+  bool geometric = false;
 };
 
 void PrintTo(const PairingCase& c, std::ostream* os) {
@@ -535,6 +538,7 @@ TEST_P(AlignPairingFile, KeepsTheInvariants) {
   const sm::Alignment al = sm::alignCharacters(pa, pb, major, sm::placementOfB(major, a->skeleton, b->skeleton), options);
   EXPECT_EQ(al.pairs.size(), pairing.pairs.size());
   EXPECT_EQ(al.piecewise, options.piecewise);
+  if (GetParam().geometric) EXPECT_NEAR(al.boneAxisWindow, kPi / 4, 1e-15);
   expectAlignmentInvariants(al);
   // Stage 5 on every aligned test pair (issue 6, item 2).
   smtest::expectCommonMeshInvariants(sm::buildCommonMesh(al, pa, pb), *a, pa, *b, pb);
@@ -566,8 +570,9 @@ TEST(AlignCharacters, CesiumManToBipedHierarchicalMorphDistortsLessThanPiecewise
 }
 
 INSTANTIATE_TEST_SUITE_P(Corpus, AlignPairingFile,
-                         ::testing::Values(PairingCase{"horse-deer", false}, PairingCase{"alpaca-horse", false}, PairingCase{"deer-husky", false},
-                                           PairingCase{"cesium_man-biped", false}, PairingCase{"quadruped-fox", false},
+                         ::testing::Values(PairingCase{"horse-deer", false}, PairingCase{"alpaca-horse", false, false, true},
+                                           PairingCase{"deer-husky", false}, PairingCase{"cesium_man-biped", false, false, true},
+                                           PairingCase{"quadruped-fox", false, false, true},
                                            PairingCase{"cesium_man-biped", true}, PairingCase{"quadruped-hexapod", true},
                                            // suggest-pairs' pairings (fox-cesium_man's root does not align yet)
                                            PairingCase{"fox-husky", false, true}, PairingCase{"horse-deer", false, true},

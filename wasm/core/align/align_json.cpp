@@ -24,7 +24,9 @@ nlohmann::json sideJson(const AlignedSphere& s) {
           {"layout_shift_before", s.layoutOwn.before},
           {"layout_rounds", s.layoutOwn.rounds + s.layoutHalfway.rounds},
           {"layout_halfway_before", s.layoutHalfway.before},
-          {"layout_halfway_after", s.layoutHalfway.after}};
+          {"layout_halfway_after", s.layoutHalfway.after},
+          {"untwist_before", s.untwist.before},
+          {"untwist_after", s.untwist.after}};
 }
 
 nlohmann::json jointNames(const std::vector<int>& joints, const Skeleton& skeleton) {
@@ -69,6 +71,7 @@ nlohmann::json alignmentToJson(const Alignment& alignment, const AlignOptions& o
           {"beta", options.boneAxis.beta},
           {"eq65_form", options.boneAxis.form == Eq65Form::Product ? "product" : "one_plus"},
           {"shield_layout", alignment.layout},
+          {"shield_untwist", alignment.untwisted},
           {"bone_axis_window", alignment.boneAxisWindow},
           {"major_spheres", alignment.pairs.size()},
           {"inverted_after_merge", alignment.invertedAfterMerge},

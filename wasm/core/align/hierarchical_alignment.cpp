@@ -213,6 +213,7 @@ void AlignOptions::validate() const {
   boundary.validate();
   exact.validate();
   shieldLayout.validate();
+  shieldUntwist.validate();
   if (!(maxEdgeArc >= 0)) throw InputError("alignment option out of range: maxEdgeArc must be >= 0");
   if (weightTries < 1) throw InputError("alignment option out of range: weightTries must be >= 1");
   if (!(loopShrinkFloor > 0 && loopShrinkFloor <= 1))
@@ -270,6 +271,7 @@ void alignMerged(Alignment& out, const AlignOptions& options, const ProgressFn& 
   const MajorPairs& major = out.major;
   const int P = static_cast<int>(major.pairs.size());
   out.layout = options.layout;
+  out.untwisted = options.layout && options.untwist;
   std::vector<std::vector<int>> children;
   const std::vector<int> order = topDown(major, children);
   auto segmentOf = [&](int pair, int side) { return side == 0 ? major.pairs[pair].segmentA : major.pairs[pair].segmentB; };
@@ -281,7 +283,10 @@ void alignMerged(Alignment& out, const AlignOptions& options, const ProgressFn& 
       AlignedSphere& s = sideOf(ap, side);
       s.aligned = s.merged.sphere;
       s.vertexSegment = s.merged.vertexSegment;
-      if (options.layout) s.layoutOwn = layOutShields(s.aligned, shieldDirections(s.aligned), options.shieldLayout);
+      if (options.layout) {
+        s.layoutOwn = layOutShields(s.aligned, shieldDirections(s.aligned), options.shieldLayout);
+        if (options.untwist) s.untwist = untwistShields(s.aligned, options.shieldUntwist);
+      }
     }
   report(progress, "align", 0.1);
 
@@ -615,9 +620,10 @@ Alignment alignCharacters(const SphereParameterization& pa, const SphereParamete
   const auto started = std::chrono::steady_clock::now();
   Alignment merged = mergeBoth(pa, pb, major, options, progress);
   merged.placement = placement;
-  auto align = [&](bool layout, double window) {
+  auto align = [&](bool layout, bool untwist, double window) {
     AlignOptions o = options;
     o.layout = layout;
+    o.untwist = untwist;
     o.boneAxis.window = window;
     Alignment out = merged;
     out.boneAxisWindow = window;
@@ -629,22 +635,29 @@ Alignment alignCharacters(const SphereParameterization& pa, const SphereParamete
   // the first failure is the one reported:
   //  1. R⊥ within options.boneAxis.window of R_pat, the spheres as stage 2 left them: the limbs'
   //     twist follows their 3D shape;
-  //  2. R⊥ anywhere on the circle, as Eq. 6.5 alone chooses it: the twist the parent spheres'
-  //     shield loops agree with. Stage 2 leaves those loops turned about their shields as it
-  //     pleases (issue 4), and where two sides' loops disagree by much, the geometric twist
-  //     cannot be reached without a fold (quadruped↔fox's root);
-  //  3. as 2, with the shields laid out first (the built-in quadruped↔hexapod's full pairing
-  //     needs it; the built-in biped↔quadruped by roots and heads goes through without it and, in
-  //     the browser's build, not with it).
-  // The piece-wise baseline searches no angle: 1 and 2 are one attempt there.
+  //  2. as 1, with the shields laid out first and then turned to their loops' 3D twist, the
+  //     root's too (stage 2 untwists only the others': a root's shields sit wherever its area
+  //     spreading put them, up to 150° from their geometric directions);
+  //  3. R⊥ anywhere on the circle, as Eq. 6.5 alone chooses it: the twist the parent spheres'
+  //     shield loops agree with. Where two sides' loops disagree by much, the geometric twist
+  //     cannot be reached without a fold;
+  //  4. as 3, with the shields laid out first (the built-in biped↔quadruped by roots and heads
+  //     goes through without it and, in the browser's build, not with it).
+  // The piece-wise baseline searches no angle: it makes 1 and 4 only.
   const double circle = std::numbers::pi;
-  std::vector<std::pair<bool, double>> attempts = {{false, options.boneAxis.window}};
-  if (!options.piecewise && options.boneAxis.window < circle) attempts.push_back({false, circle});
-  if (options.layout) attempts.push_back({true, options.piecewise ? options.boneAxis.window : circle});
+  struct Attempt {
+    bool layout, untwist;
+    double window;
+  };
+  std::vector<Attempt> attempts = {{false, false, options.boneAxis.window}};
+  const bool windowed = !options.piecewise && options.boneAxis.window < circle;
+  if (windowed && options.layout && options.untwist) attempts.push_back({true, true, options.boneAxis.window});
+  if (windowed) attempts.push_back({false, false, circle});
+  if (options.layout) attempts.push_back({true, false, options.piecewise ? options.boneAxis.window : circle});
   std::exception_ptr first;
-  for (const auto& [layout, window] : attempts) {
+  for (const auto& [layout, untwist, window] : attempts) {
     try {
-      return align(layout, window);
+      return align(layout, untwist, window);
     } catch (const InvariantError&) {
       if (!first) first = std::current_exception();
     } catch (const InputError&) {  // (a degenerate RBF system: boundary vertices a hair apart)

@@ -36,8 +36,9 @@
 // follows the RBF field (exact_alignment.h), folds prevented, the boundary following the blend.
 // When one side of a sphere cannot reach its children's half-way loops without a fold, a point
 // nearer to that side is tried (the weight is reported); if none works, InvariantError names the
-// spheres. All this is first run with R⊥ near R_pat on the spheres as merged, and only when that
-// fails with R⊥ anywhere, then with the layout too (AlignOptions::layout; alignCharacters).
+// spheres. All this is first run with R⊥ near R_pat on the spheres as merged; when that fails,
+// the same with the shields laid out and turned to their 3D twist (AlignOptions::untwist), then
+// with R⊥ anywhere, then with R⊥ anywhere and the layout (AlignOptions::layout; alignCharacters).
 //
 // Known limit (issue 5): on the full hand-made pairings of tests/pairs some spheres still cannot
 // be aligned and this throws (see the issue notes for which and why).
@@ -59,6 +60,7 @@
 #include "pairing/placement.h"
 #include "merge/sphere_merge.h"
 #include "pairing/major_pairs.h"
+#include "sphere/shield_untwist.h"
 #include "sphere/sphere_param.h"
 
 namespace sm {
@@ -86,6 +88,11 @@ struct AlignOptions {
   /// alignment without it fails (Alignment::layout says which went through).
   bool layout = true;
   ShieldLayoutOptions shieldLayout;
+  /// With the layout, each side's shields then turned to their loops' 3D twist
+  /// (sphere/shield_untwist.h), the root's too: once laid out, a root's shields sit at their
+  /// geometric directions, where the 3D loop carried onto the sphere is meaningful.
+  bool untwist = true;
+  ShieldUntwistOptions shieldUntwist{.root = true};
   /// Throws InputError naming the first option out of range.
   void validate() const;
 };
@@ -104,6 +111,7 @@ struct AlignedSphere {
   ExactAlignmentStats exact;
   ShieldLayoutStats layoutOwn;      // its shields to their geometric directions (own frame)
   ShieldLayoutStats layoutHalfway;  // … then half way to the other side's (pair's frame)
+  ShieldUntwistStats untwist;       // its shields turned to their 3D twist after the first layout
   int refined = 0;  // edges split before the exact alignment
 };
 
@@ -127,6 +135,7 @@ struct Alignment {
   bool piecewise = false;
   Similarity placement;  // B's bind space into A's, as given (R_pat's R; the morph places B by it)
   bool layout = false;  // whether the shields were laid out (only when the alignment without failed)
+  bool untwisted = false;  // whether they were also untwisted (AlignOptions::untwist)
   /// R⊥'s search window about R_pat that went through (rad; π: the whole circle, when the
   /// geometric twist could not be reached; see alignCharacters).
   double boneAxisWindow = std::numbers::pi;

@@ -54,6 +54,7 @@ nlohmann::json morphToJson(const Morph& m, const Alignment& alignment) {
   // Which of alignCharacters' attempts went through.
   j["bone_axis_window"] = alignment.boneAxisWindow;
   j["shield_layout"] = alignment.layout;
+  j["shield_untwist"] = alignment.untwisted;
   return j;
 }
 
