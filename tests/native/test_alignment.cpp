@@ -499,9 +499,9 @@ namespace {
 
 // The hand-made pairings of tests/pairs (issue 5, item 7; the corpus's characters are skipped
 // without it): item 4's invariants after merging and after alignment. Quadruped–hexapod's
-// hierarchical run is BuiltinQuadrupedAndHexapodByTheirFullPairingFile above. Left out because they do not align yet (the issue notes say
-// where they stop): fox–husky, deer–husky and fox–cesium_man in both modes, and the piece-wise
-// mode of horse–deer, alpaca–horse and quadruped–fox.
+// hierarchical run is BuiltinQuadrupedAndHexapodByTheirFullPairingFile above. Left out because
+// they do not align yet (the issue notes say where they stop): fox–husky and fox–cesium_man in
+// both modes, and the piece-wise mode of horse–deer, alpaca–horse, deer–husky and quadruped–fox.
 struct PairingCase {
   const char* name;
   bool piecewise;
