@@ -539,6 +539,10 @@ TEST_P(AlignPairingFile, KeepsTheInvariants) {
   EXPECT_EQ(al.pairs.size(), pairing.pairs.size());
   EXPECT_EQ(al.piecewise, options.piecewise);
   if (GetParam().geometric) EXPECT_NEAR(al.boneAxisWindow, kPi / 4, 1e-15);
+  // Only the first attempt (as merged, R⊥ near R_pat or piece-wise) has no failures before it.
+  const bool firstAttempt = !al.layout && (options.piecewise || std::abs(al.boneAxisWindow - kPi / 4) < 1e-15);
+  EXPECT_EQ(al.failedAttempts.empty(), firstAttempt);
+  for (const std::string& why : al.failedAttempts) EXPECT_FALSE(why.empty());
   expectAlignmentInvariants(al);
   // Stage 5 on every aligned test pair (issue 6, item 2).
   smtest::expectCommonMeshInvariants(sm::buildCommonMesh(al, pa, pb), *a, pa, *b, pb);

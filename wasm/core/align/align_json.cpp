@@ -72,6 +72,7 @@ nlohmann::json alignmentToJson(const Alignment& alignment, const AlignOptions& o
           {"eq65_form", options.boneAxis.form == Eq65Form::Product ? "product" : "one_plus"},
           {"shield_layout", alignment.layout},
           {"shield_untwist", alignment.untwisted},
+          {"failed_attempts", alignment.failedAttempts},
           {"bone_axis_window", alignment.boneAxisWindow},
           {"major_spheres", alignment.pairs.size()},
           {"inverted_after_merge", alignment.invertedAfterMerge},

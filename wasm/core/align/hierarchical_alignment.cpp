@@ -655,13 +655,18 @@ Alignment alignCharacters(const SphereParameterization& pa, const SphereParamete
   if (windowed) attempts.push_back({false, false, circle});
   if (options.layout) attempts.push_back({true, false, options.piecewise ? options.boneAxis.window : circle});
   std::exception_ptr first;
+  std::vector<std::string> failed;
   for (const auto& [layout, untwist, window] : attempts) {
     try {
-      return align(layout, untwist, window);
-    } catch (const InvariantError&) {
+      Alignment out = align(layout, untwist, window);
+      out.failedAttempts = std::move(failed);
+      return out;
+    } catch (const InvariantError& e) {
       if (!first) first = std::current_exception();
-    } catch (const InputError&) {  // (a degenerate RBF system: boundary vertices a hair apart)
+      failed.push_back(e.what());
+    } catch (const InputError& e) {  // (a degenerate RBF system: boundary vertices a hair apart)
       if (!first) first = std::current_exception();
+      failed.push_back(e.what());
     }
   }
   std::rethrow_exception(first);

@@ -49,6 +49,7 @@
 #pragma once
 
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include "align/bone_axis_rotation.h"
@@ -136,6 +137,8 @@ struct Alignment {
   Similarity placement;  // B's bind space into A's, as given (R_pat's R; the morph places B by it)
   bool layout = false;  // whether the shields were laid out (only when the alignment without failed)
   bool untwisted = false;  // whether they were also untwisted (AlignOptions::untwist)
+  /// Why each attempt before the one that went through failed, in order (alignCharacters).
+  std::vector<std::string> failedAttempts;
   /// R⊥'s search window about R_pat that went through (rad; π: the whole circle, when the
   /// geometric twist could not be reached; see alignCharacters).
   double boneAxisWindow = std::numbers::pi;

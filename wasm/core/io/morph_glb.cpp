@@ -14,21 +14,27 @@ std::vector<uint8_t> morphGlb(const CommonMesh& mesh, const Character& a, const 
 
   SaveOptions options;
   const std::size_t corners = 3 * mesh.triangles.size();
-  auto attribute = [&](const char* semantic, int components, bool unsignedShort) -> std::vector<float>& {
-    options.cornerAttributes.push_back({semantic, components, unsignedShort, {}});
-    options.cornerAttributes.back().values.reserve(corners * components);
-    return options.cornerAttributes.back().values;
+  // Each attribute is filled in a vector of its own and handed over whole: no reference into
+  // options.cornerAttributes outlives a push_back that may move it.
+  auto add = [&](const char* semantic, int components, bool unsignedShort, std::vector<float> values) {
+    options.cornerAttributes.push_back({semantic, components, unsignedShort, std::move(values)});
+  };
+  auto perCorner = [&](int components) {
+    std::vector<float> v;
+    v.reserve(corners * components);
+    return v;
   };
   const Mesh& mb = sideB.mesh;
   {
-    std::vector<float>& v = attribute("_POSITION_B", 3, false);
+    std::vector<float> v = perCorner(3);
     for (std::size_t c = 0; c < corners; ++c) {
       const Vec3& p = mb.positions[mesh.triangles[c / 3][c % 3]];
       v.insert(v.end(), {float(p.x()), float(p.y()), float(p.z())});
     }
+    add("_POSITION_B", 3, false, std::move(v));
   }
   {
-    std::vector<float>& v = attribute("_NORMAL_B", 3, false);
+    std::vector<float> v = perCorner(3);
     for (std::size_t c = 0; c < corners; ++c) {
       Vec3f n = Vec3f(0, 1, 0);
       if (mb.hasNormals()) {
@@ -40,25 +46,25 @@ std::vector<uint8_t> morphGlb(const CommonMesh& mesh, const Character& a, const 
       }
       v.insert(v.end(), {n.x(), n.y(), n.z()});
     }
+    add("_NORMAL_B", 3, false, std::move(v));
   }
   if (mb.hasUVs()) {
-    std::vector<float>& v = attribute("_TEXCOORD_B", 2, false);
+    std::vector<float> v = perCorner(2);
     for (std::size_t c = 0; c < corners; ++c) v.insert(v.end(), {mb.cornerUVs[c].x(), mb.cornerUVs[c].y()});
+    add("_TEXCOORD_B", 2, false, std::move(v));
   }
   if (mb.hasColors()) {
-    std::vector<float>& v = attribute("_COLOR_B", 4, false);
+    std::vector<float> v = perCorner(4);
     for (std::size_t c = 0; c < corners; ++c) v.insert(v.end(), mb.cornerColors[c].data(), mb.cornerColors[c].data() + 4);
+    add("_COLOR_B", 4, false, std::move(v));
   }
   {
-    std::vector<float>& v = attribute("_MATERIAL_B", 1, false);
+    std::vector<float> v = perCorner(1);
     for (std::size_t c = 0; c < corners; ++c) v.push_back(float(mb.triangleMaterial[c / 3]));
+    add("_MATERIAL_B", 1, false, std::move(v));
   }
   {
-    // Both made before either is referenced: a second push_back may move the first's vector.
-    attribute("_JOINTS_B", 4, true);
-    attribute("_WEIGHTS_B", 4, false);
-    std::vector<float>& joints = options.cornerAttributes[options.cornerAttributes.size() - 2].values;
-    std::vector<float>& weights = options.cornerAttributes.back().values;
+    std::vector<float> joints = perCorner(4), weights = perCorner(4);
     for (std::size_t c = 0; c < corners; ++c) {
       const int vtx = mesh.triangles[c / 3][c % 3];
       const int from = sideB.skin.offsets[vtx], n = std::min(4, sideB.skin.influenceCount(vtx));
@@ -69,10 +75,13 @@ std::vector<uint8_t> morphGlb(const CommonMesh& mesh, const Character& a, const 
         weights.push_back(k < n && total > 0 ? sideB.skin.weights[from + k] / total : 0.0f);
       }
     }
+    add("_JOINTS_B", 4, true, std::move(joints));
+    add("_WEIGHTS_B", 4, false, std::move(weights));
   }
   {
-    std::vector<float>& v = attribute("_COMMON_VERTEX", 1, false);
+    std::vector<float> v = perCorner(1);
     for (std::size_t c = 0; c < corners; ++c) v.push_back(float(mesh.triangles[c / 3][c % 3]));
+    add("_COMMON_VERTEX", 1, false, std::move(v));
   }
   options.extras = {{"morph_version", 1.0},
                     {"common_vertices", double(mesh.positionA.size())},

@@ -55,6 +55,7 @@ nlohmann::json morphToJson(const Morph& m, const Alignment& alignment) {
   j["bone_axis_window"] = alignment.boneAxisWindow;
   j["shield_layout"] = alignment.layout;
   j["shield_untwist"] = alignment.untwisted;
+  j["failed_attempts"] = alignment.failedAttempts;
   return j;
 }
 
