@@ -38,22 +38,16 @@ struct Graph {
   }
 };
 
-// The discrete harmonic weight of shield k: 1 on its loop and copy, 0 on the fixed vertices and
-// the other shields, the graph Laplacian's solution elsewhere (over-relaxed Gauss–Seidel). Empty
-// when nothing holds it at 0.
-std::vector<double> harmonicWeight(const SegmentSphere& s, const Graph& graph, int k) {
+// The discrete harmonic weight of shield k: 1 on its loop and copy, 0 on the other `held`
+// vertices (the fixed ones and the other shields), the graph Laplacian's solution elsewhere
+// (over-relaxed Gauss–Seidel). Empty when nothing holds it at 0.
+std::vector<double> harmonicWeight(const SegmentSphere& s, const Graph& graph, const std::vector<uint8_t>& held, int k) {
   const int V = static_cast<int>(s.sphere.size());
-  std::vector<uint8_t> held(V, 0);
   std::vector<double> w(V, 0.0);
+  for (int v : s.shields[k].loop) w[v] = 1;
+  w[s.shields[k].representative] = 1;
   bool anchored = false;
-  for (int v = 0; v < V; ++v)
-    if (!s.isMovable(v)) held[v] = 1, anchored = true;
-  for (std::size_t j = 0; j < s.shields.size(); ++j) {
-    const double value = static_cast<int>(j) == k ? 1.0 : 0.0;
-    anchored = anchored || value == 0;
-    for (int v : s.shields[j].loop) held[v] = 1, w[v] = value;
-    held[s.shields[j].representative] = 1, w[s.shields[j].representative] = value;
-  }
+  for (int v = 0; v < V && !anchored; ++v) anchored = held[v] && w[v] == 0;
   if (!anchored) return {};
   for (int iteration = 0; iteration < 5000; ++iteration) {
     double change = 0;
@@ -130,18 +124,18 @@ ShieldUntwistStats untwistShields(SegmentSphere& s, const ShieldUntwistOptions& 
   const std::string what = "untwisting the shields of the sphere of segment " + std::to_string(s.segment);
   if (!isBijective(s)) throw InvariantError(what + ": not bijective before");
   const int V = static_cast<int>(s.sphere.size());
-  const Graph graph(s);
-  std::vector<std::vector<double>> weight(S);
-  for (int k = 0; k < S; ++k) weight[k] = harmonicWeight(s, graph, k);
-  const ProgressiveMesh mesh(V, s.triangles);
-  const std::vector<Role> roles = s.vertexRole;
-  // Held by the untangling of a turn: the fixed vertices and every shield.
+  // Held by the weights and by the untangling of a turn: the fixed vertices and every shield.
   std::vector<uint8_t> held(V, 0);
   for (int v = 0; v < V; ++v) held[v] = !s.isMovable(v);
   for (const SegmentSphere::Shield& shield : s.shields) {
     for (int v : shield.loop) held[v] = 1;
     held[shield.representative] = 1;
   }
+  const Graph graph(s);
+  std::vector<std::vector<double>> weight(S);
+  for (int k = 0; k < S; ++k) weight[k] = harmonicWeight(s, graph, held, k);
+  const ProgressiveMesh mesh(V, s.triangles);
+  const std::vector<Role> roles = s.vertexRole;
   const double floor = std::min(thinnestTriangle(s), 1e-9);
   std::vector<double> twist = shieldTwists(s);
   stats.before = largest(twist);
