@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 #include <set>
+#include <stdexcept>
 
 #include "builtin/builtin.h"
 #include "common/error.h"
@@ -392,6 +393,19 @@ TEST(SphereUntwist, TurnsTheBipedsLimbLoopsBackAndImprovesItsSpheres) {
               untwisted, before.totals.angleMeanAbs, after.totals.angleMeanAbs, before.totals.areaMedianAbs,
               after.totals.areaMedianAbs);
   EXPECT_GE(untwisted, 6);
+
+  // Shin.R's foot loop sits −130° off on its own, but the shin winds +232° to it from the knee:
+  // the untwist takes the unwinding branch, and the shin comes out as its mirror twin does
+  // (measured: Eq. 7.1 mean 0.866 against Shin.L's 0.845; 1.07 when turned by +130°).
+  auto sphereOf = [&](const sm::SphereParameterization& p, const char* joint) -> const sm::SegmentSphere& {
+    for (const sm::SegmentSphere& s : p.spheres)
+      if (c.skeleton.jointName(s.joint) == joint) return s;
+    throw std::runtime_error(std::string("no sphere of ") + joint);
+  };
+  const double shinTwist = sm::shieldTwists(sphereOf(before, "Shin.R"))[0];
+  EXPECT_GT(shinTwist, kPi) << "the loop's own angle, not the winding";
+  EXPECT_LT(std::abs(sm::shieldTwists(sphereOf(after, "Shin.R"))[0]), 0.1);
+  EXPECT_LT(sphereOf(after, "Shin.R").figures.angleMeanAbs, 1.05 * sphereOf(after, "Shin.L").figures.angleMeanAbs);
   EXPECT_LT(after.totals.angleMeanAbs, before.totals.angleMeanAbs);
   EXPECT_LT(after.totals.areaMedianAbs, before.totals.areaMedianAbs);
   EXPECT_EQ(after.totals.inverted, 0);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <string>
 
 #include "common/error.h"
@@ -65,6 +66,53 @@ std::vector<double> harmonicWeight(const SegmentSphere& s, const Graph& graph, c
   return w;
 }
 
+double wrapAngle(double d) {
+  return std::remainder(d, 2 * std::numbers::pi);
+}
+
+// Shield `shield`'s twist about the axis from the cap to it, unwrapped from the parent loop over
+// the segment's own triangles: each own vertex's polar angle on the sphere about the chord from
+// the cap to the shield's centre, minus its 3D polar angle about the line from the parent loop's
+// centroid to the child loop's, that line carried onto the chord by the smallest rotation. The
+// difference is continuous over the segment (neither axis meets its surface), so the BFS
+// unwrapping is path independent; the result is its mean over the child loop, counted from the
+// parent loop's mean taken in (−π, π]. Unlike shieldTwists' per-loop measure it tells a turn
+// from a turn and a whole winding.
+double shieldWinding(const SegmentSphere& s, const SegmentSphere::Shield& shield) {
+  const int V = static_cast<int>(s.sphere.size());
+  Vec3 middle = Vec3::Zero();
+  for (int v : shield.loop) middle += s.position[v];
+  middle /= std::max<std::size_t>(1, shield.loop.size());
+  const Vec3 from = s.position[s.cap];
+  const Vec3 axis3 = s.frame.transpose() * (middle - from), chord = s.shieldCentre(shield) - s.sphere[s.cap];
+  if (!(axis3.norm() > 0) || !(chord.norm() > 0)) return NAN;
+  const Vec3 axis = chord.normalized();
+  const Mat3 onto = minimalRotation(axis3.normalized(), axis);
+  std::vector<double> d(V, NAN), unwrapped(V, NAN);
+  std::vector<std::vector<int>> next(V);
+  for (std::size_t t = 0; t < s.triangles.size(); ++t) {
+    if (s.triangleRole[t] != SegmentSphere::TriangleRole::Own) continue;
+    for (int k = 0; k < 3; ++k) {
+      const int v = s.triangles[t][k], w = s.triangles[t][(k + 1) % 3];
+      next[v].push_back(w), next[w].push_back(v);
+      if (std::isnan(d[v]))
+        d[v] = wrapAngle(polarAngle(axis, s.sphere[v]) - polarAngle(axis, onto * (s.frame.transpose() * (s.position[v] - from))));
+    }
+  }
+  std::vector<int> queue{s.parentLoop.front()};
+  unwrapped[queue[0]] = d[queue[0]];
+  for (std::size_t i = 0; i < queue.size(); ++i)
+    for (int w : next[queue[i]])
+      if (std::isnan(unwrapped[w])) unwrapped[w] = unwrapped[queue[i]] + wrapAngle(d[w] - d[queue[i]]), queue.push_back(w);
+  auto mean = [&](const std::vector<int>& loop) {
+    double sum = 0;
+    for (int v : loop) sum += unwrapped[v];
+    return sum / double(loop.size());
+  };
+  const double parent = mean(s.parentLoop);
+  return mean(shield.loop) - (parent - wrapAngle(parent));
+}
+
 double largest(const std::vector<double>& values) {
   double m = 0;
   for (double x : values) m = std::max(m, std::abs(x));
@@ -111,7 +159,15 @@ std::vector<double> shieldTwists(const SegmentSphere& s) {
       const double d = polarAngle(c, s.sphere[v]) - polarAngle(c, g);
       sn += std::sin(d), cs += std::cos(d);
     }
-    out.push_back(sn == 0 && cs == 0 ? 0.0 : std::atan2(sn, cs));
+    double twist = sn == 0 && cs == 0 ? 0.0 : std::atan2(sn, cs);
+    // The loop alone cannot tell −130° from +230°; turning back by the wrong one winds the limb
+    // a full turn about its bone (the biped's Shin.R: Eq. 7.1 mean 0.98 → 1.07 instead of 0.87).
+    // Where there is a parent loop to count from, the winding picks the turn.
+    if (s.cap >= 0) {
+      const double winding = shieldWinding(s, shield);
+      if (std::isfinite(winding)) twist += 2 * std::numbers::pi * std::round((winding - twist) / (2 * std::numbers::pi));
+    }
+    out.push_back(twist);
   }
   return out;
 }

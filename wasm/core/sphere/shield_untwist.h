@@ -15,7 +15,11 @@
 // about the shield's centre on the sphere minus the polar angle of its 3D position about the
 // loop's centroid, the 3D loop carried onto the sphere by the smallest rotation that takes the
 // loop's normal (in the sphere frame, oriented away from the segment) onto the shield's centre.
-// 0 when the loop lies on the sphere as it lies around the limb.
+// 0 when the loop lies on the sphere as it lies around the limb. That angle is only known up to
+// whole turns; on a sphere with a parent loop the turn that unwinds the segment is taken: the one
+// nearest its winding, the twist about the axis from the cap to the shield counted continuously
+// over the segment from the parent loop (so it may exceed π: the biped's Shin.R foot loop sits at
+// −130° on its own, +232° by the winding, and turning it by +130° wound the shin a full turn).
 //
 // Untwisting: the shield's loop and its representative copy turn about the shield's centre by −twist,
 // and every other movable vertex by the same angle times a harmonic weight (1 on this shield, 0
@@ -58,8 +62,8 @@ struct ShieldUntwistStats {
   int rounds = 0;
 };
 
-/// The twist of each shield of `sphere` (rad, in (−π, π]; see the top of this file), in
-/// `shields` order. Cost: O(loop vertices).
+/// The twist of each shield of `sphere` (rad; in (−π, π] on a root sphere, the unwinding turn's
+/// branch elsewhere; see the top of this file), in `shields` order. Cost: O(V + F) per shield.
 std::vector<double> shieldTwists(const SegmentSphere& sphere);
 
 /// Turns the shields of `sphere` (bijective) to their loops' 3D twist; nothing for a root sphere
