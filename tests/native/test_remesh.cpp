@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <numbers>
 #include <random>
@@ -188,7 +189,7 @@ TEST(CommonMesh, BuiltinBipedAndQuadrupedByRootsAndHeadsIsOneClosedMeshExactAtBo
   // Item 2's optional simplification: both sides within 0.2 % of their diagonals, still one
   // closed genus-0 piece (measured: 157 k → 45 k triangles, 0.10 % and 0.11 %).
   sm::CommonMesh simple = cm;
-  const sm::SimplifyStats st = sm::simplifyCommonMesh(simple, pa, pb);
+  const sm::SimplifyStats st = sm::simplifyCommonMesh(simple, pa, pb, al.placement);
   EXPECT_EQ(st.trianglesBefore, int(cm.triangles.size()));
   EXPECT_EQ(st.trianglesAfter, int(simple.triangles.size()));
   EXPECT_LT(st.trianglesAfter, st.trianglesBefore / 2);
@@ -197,6 +198,27 @@ TEST(CommonMesh, BuiltinBipedAndQuadrupedByRootsAndHeadsIsOneClosedMeshExactAtBo
   for (const auto& [side, mesh] : {std::pair{&simple.positionA, &r.a.mesh}, std::pair{&simple.positionB, &r.b.mesh}})
     EXPECT_LE(sm::hausdorffDistance(*side, simple.triangles, mesh->positions, mesh->triangles),
               0.002 * sm::boundingBoxDiagonal(mesh->positions));
+  // No collapse adds a triangle that folds in the morph, and the repair takes some away: fewer
+  // fold than when the folds are not looked at (measured: 6 811 against 7 678, 498 repairs).
+  auto folding = [&](const sm::CommonMesh& m) {
+    int n = 0;
+    for (const auto& t : m.triangles) {
+      const sm::Vec3 b[3] = {al.placement.apply(m.positionB[t[0]]), al.placement.apply(m.positionB[t[1]]),
+                             al.placement.apply(m.positionB[t[2]])};
+      n += sm::foldsInMorph(m.positionA[t[0]], m.positionA[t[1]], m.positionA[t[2]], b[0], b[1], b[2]);
+    }
+    return n;
+  };
+  sm::CommonMesh blind = cm;
+  sm::SimplifyOptions noFolds;
+  noFolds.keepMorphUnfolded = false;
+  EXPECT_EQ(sm::simplifyCommonMesh(blind, pa, pb, al.placement, noFolds).foldsRepaired, 0);
+  const int foldsSeen = folding(simple), foldsBlind = folding(blind);
+  std::printf("default pair simplified: %d triangles fold in the morph (%d repairs), %d when blind to them\n", foldsSeen,
+              st.foldsRepaired, foldsBlind);
+  EXPECT_GT(st.foldsRepaired, 0);
+  EXPECT_LT(foldsSeen, 0.95 * foldsBlind);
+  EXPECT_LT(foldsSeen, folding(cm));
 }
 
 // The exactness check's distance: hand values of the closest point in each region of a triangle,
@@ -275,6 +297,30 @@ TEST(MorphMetrics, SizeShapeOfEquation73AndTheBlendedFigures) {
   EXPECT_GT(turn.sizeShapeMax, 0.5);
 }
 
+// The fold test of the repair: a triangle mapped by T = diag(−k·s, −s/k) in its plane (both ends
+// counter-clockwise, det T = s² > 0) is clockwise exactly for u between (s/k)/(1 + s/k) and
+// k·s/(1 + k·s): with k·s = 1.381 and s/k = 1.0833, for u in (0.520, 0.580), between two measured
+// steps; the measure misses it, the cubic does not. A rigid turn never folds (its normal along the
+// way is det M(u)·M(u)^−T n against the blend M(u) n), nor does a triangle against itself.
+TEST(MorphMetrics, FoldsAnywhereInTheMorphNotOnlyAtTheMeasuredSteps) {
+  const sm::Vec3 a0(0, 0, 0), a1(1, 0, 0), a2(0, 1, 0);
+  const double ks = 1.381, sk = 1.0833;
+  const sm::Vec3 b0(0, 0, 0), b1(-ks, 0, 0), b2(0, -sk, 0);
+  for (double u : {0.53, 0.55, 0.57}) {  // clockwise there: (u − ks(1 − u))(u − sk(1 − u)) < 0
+    EXPECT_LT((u - ks * (1 - u)) * (u - sk * (1 - u)), 0);
+  }
+  EXPECT_TRUE(sm::foldsInMorph(a0, a1, a2, b0, b1, b2));
+  const sm::MorphFigures measured = sm::measureMorph(std::vector<sm::Vec3>{a0, a1, a2}, std::vector<sm::Vec3>{b0, b1, b2},
+                                                     std::vector<std::array<int, 3>>{{0, 1, 2}});
+  EXPECT_EQ(measured.invertedMorphedMax, 0);
+  // Folding through both measured steps: T = diag(−2, −½), clockwise for u in (⅓, ⅔).
+  EXPECT_TRUE(sm::foldsInMorph(a0, a1, a2, b0, sm::Vec3(-2, 0, 0), sm::Vec3(0, -0.5, 0)));
+  const sm::Mat3 r(Eigen::AngleAxisd(2.9, sm::Vec3(0.2, 0.1, 1).normalized()));
+  EXPECT_FALSE(sm::foldsInMorph(a0, a1, a2, r * a0, r * a1, r * a2));
+  EXPECT_FALSE(sm::foldsInMorph(a0, a1, a2, a0, a1, a2));
+  EXPECT_FALSE(sm::foldsInMorph(a0, a1, a2, b0, b1, b1));  // degenerate at one end: not measured
+}
+
 namespace {
 
 // A closed cube of side 1, each face cut into an n × n grid, as one side's parameterization mesh
@@ -326,7 +372,7 @@ TEST(CommonSimplify, FlatFacesCollapseToTheCornersAndBothSidesStayExact) {
       cm.cornerB.push_back({int(t), sm::Vec3::Unit(k)});
     }
   cm.trianglePair.assign(cm.triangles.size(), 0);
-  const sm::SimplifyStats st = sm::simplifyCommonMesh(cm, pa, pb);
+  const sm::SimplifyStats st = sm::simplifyCommonMesh(cm, pa, pb, sm::Similarity{});
   EXPECT_EQ(st.trianglesBefore, 6 * 2 * 36);
   EXPECT_EQ(st.seamVertices, 0);
   EXPECT_LE(st.trianglesAfter, 24);  // about two per face

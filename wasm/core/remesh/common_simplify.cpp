@@ -7,12 +7,15 @@
 
 #include "common/error.h"
 #include "mesh/weld.h"
+#include "remesh/morph_metrics.h"
 
 namespace sm {
 
 void SimplifyOptions::validate() const {
   if (!(maxError > 0 && maxError < 1)) throw InputError("simplify maxError must be in (0, 1)");
   if (!(maxNormalTurn > 0 && maxNormalTurn < 3.14159)) throw InputError("simplify maxNormalTurn must be in (0, π) rad");
+  if (repairSweeps < 0) throw InputError("simplify repairSweeps must be >= 0");
+  if (!(maxFlipError > 0 && maxFlipError <= maxError)) throw InputError("simplify maxFlipError must be in (0, maxError]");
 }
 
 namespace {
@@ -43,6 +46,49 @@ bool sameCorner(const Mesh& m, std::size_t c, std::size_t d) {
   return true;
 }
 
+// The distance between segments p0p1 and q0q1 (closest points clamped to both; Ericson, Real-Time
+// Collision Detection §5.1.9). What flipping the diagonal p0p1 of a quad to q0q1 moves its
+// surface by, at most.
+double segmentDistance(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec3& q1) {
+  const Vec3 d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+  double s = 0, t = 0;
+  if (a <= 0 && e <= 0) return r.norm();
+  if (a <= 0) {
+    t = std::clamp(f / e, 0.0, 1.0);
+  } else {
+    const double c = d1.dot(r);
+    if (e <= 0) {
+      s = std::clamp(-c / a, 0.0, 1.0);
+    } else {
+      const double b = d1.dot(d2), denom = a * e - b * b;
+      s = denom > 0 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+      t = (b * s + f) / e;
+      if (t < 0) t = 0, s = std::clamp(-c / a, 0.0, 1.0);
+      else if (t > 1) t = 1, s = std::clamp((b - c) / a, 0.0, 1.0);
+    }
+  }
+  return ((p0 + d1 * s) - (q0 + d2 * t)).norm();
+}
+
+// Whether two corners at one vertex carry the same attributes on a side whose mesh is `m` (no seam
+// between them there).
+bool sameAttributes(const Mesh& m, const SurfacePoint& x, const SurfacePoint& y) {
+  if (x.triangle == y.triangle && (x.weights - y.weights).cwiseAbs().maxCoeff() < 1e-9) return true;
+  if (m.triangleMaterial[x.triangle] != m.triangleMaterial[y.triangle]) return false;
+  auto blend = [](const auto& values, const SurfacePoint& at) {
+    const std::size_t c = 3 * std::size_t(at.triangle);
+    return (at.weights[0] * values[c].template cast<double>() + at.weights[1] * values[c + 1].template cast<double>() +
+            at.weights[2] * values[c + 2].template cast<double>())
+        .eval();
+  };
+  if (m.hasUVs() && (blend(m.cornerUVs, x) - blend(m.cornerUVs, y)).cwiseAbs().maxCoeff() > 1e-6) return false;
+  if (m.hasNormals() && blend(m.cornerNormals, x).normalized().dot(blend(m.cornerNormals, y).normalized()) < 1 - 1e-6)
+    return false;
+  if (m.hasColors() && (blend(m.cornerColors, x) - blend(m.cornerColors, y)).cwiseAbs().maxCoeff() > 1e-6) return false;
+  return true;
+}
+
 struct Candidate {
   double cost;
   int u, v;          // collapse u into v
@@ -53,7 +99,7 @@ struct Candidate {
 }  // namespace
 
 SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization& pa, const SphereParameterization& pb,
-                                 const SimplifyOptions& options) {
+                                 const Similarity& placement, const SimplifyOptions& options) {
   options.validate();
   const auto started = std::chrono::steady_clock::now();
   const int V = static_cast<int>(mesh.positionA.size()), T = static_cast<int>(mesh.triangles.size());
@@ -65,6 +111,15 @@ SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization&
   const double limit[2] = {std::pow(options.maxError * diag[0], 2), std::pow(options.maxError * diag[1], 2)};
   const double tiny[2] = {1e-14 * diag[0] * diag[0], 1e-14 * diag[1] * diag[1]};
   const double cosTurn = std::cos(options.maxNormalTurn);
+  // The morph's B side, for the folds (morph_metrics.h).
+  std::vector<Vec3> placedB;
+  placedB.reserve(V);
+  for (const Vec3& p : mesh.positionB) placedB.push_back(placement.apply(p));
+  auto folds = [&](const std::array<int, 3>& t) {
+    const auto& a = mesh.positionA;
+    return options.keepMorphUnfolded &&
+           foldsInMorph(a[t[0]], a[t[1]], a[t[2]], placedB[t[0]], placedB[t[1]], placedB[t[2]]);
+  };
 
   // Seams of either side lock their vertices.
   std::vector<uint8_t> locked(V, 0);
@@ -105,7 +160,7 @@ SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization&
   for (int t = 0; t < T; ++t)
     for (int k = 0; k < 3; ++k) offer(mesh.triangles[t][k], mesh.triangles[t][(k + 1) % 3]);
 
-  std::vector<int> ringU, ringV;
+  std::vector<int> ringU, ringV, common;
   auto ring = [&](int v, std::vector<int>& out) {
     out.clear();
     for (int t : around[v])
@@ -119,33 +174,34 @@ SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization&
     return Vec3(((*x[s])[t[1]] - (*x[s])[t[0]]).cross((*x[s])[t[2]] - (*x[s])[t[0]]));
   };
 
-  while (!heap.empty()) {
-    const Candidate c = heap.top();
-    heap.pop();
-    const int u = c.u, v = c.v;
-    if (stamp[u] != c.stampU || stamp[v] != c.stampV || stamp[u] < 0 || stamp[v] < 0) continue;
+  // Collapses u into v if it keeps the mesh valid (see the top of the header) and, with
+  // keepMorphUnfolded, leaves fewer triangles folding in the morph around u than before
+  // (`gain`: strictly fewer). Returns whether it did.
+  auto collapse = [&](int u, int v, bool gain) {
+    if (locked[u] || stamp[u] < 0 || stamp[v] < 0) return false;
     ring(u, ringU);
-    if (!std::binary_search(ringU.begin(), ringU.end(), v)) continue;
+    if (!std::binary_search(ringU.begin(), ringU.end(), v)) return false;
     ring(v, ringV);
-    std::vector<int> common;
+    common.clear();
     std::set_intersection(ringU.begin(), ringU.end(), ringV.begin(), ringV.end(), std::back_inserter(common));
-    if (common.size() != 2) continue;  // the link condition
-    bool ok = true;
+    if (common.size() != 2) return false;  // the link condition
+    int foldsBefore = 0, foldsAfter = 0;
     for (int t : around[u]) {
       if (removed[t]) continue;
       const auto& tri = mesh.triangles[t];
+      foldsBefore += folds(tri);
       if (std::find(tri.begin(), tri.end(), v) != tri.end()) continue;
       std::array<int, 3> moved = tri;
       for (int& a : moved)
         if (a == u) a = v;
-      for (int s = 0; s < 2 && ok; ++s) {
+      for (int s = 0; s < 2; ++s) {
         const Vec3 before = normal(s, tri), after = normal(s, moved);
-        if (!(after.norm() > tiny[s])) ok = false;
-        else if (before.norm() > tiny[s] && before.dot(after) < cosTurn * before.norm() * after.norm()) ok = false;
+        if (!(after.norm() > tiny[s])) return false;
+        if (before.norm() > tiny[s] && before.dot(after) < cosTurn * before.norm() * after.norm()) return false;
       }
-      if (!ok) break;
+      foldsAfter += folds(moved);
     }
-    if (!ok) continue;
+    if (foldsAfter > foldsBefore - (gain ? 1 : 0)) return false;
     // Collapse. u's corners take v's place on both sides, as v is in a triangle they shared.
     SurfacePoint atA, atB;
     for (int t : around[u]) {
@@ -172,8 +228,93 @@ SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization&
     stamp[u] = -1;
     ++stamp[v];
     std::erase_if(around[v], [&](int t) { return removed[t] != 0; });
-    ring(v, ringV);
-    for (int n : ringV) offer(v, n), offer(n, v);
+    return true;
+  };
+
+  while (!heap.empty()) {
+    const Candidate c = heap.top();
+    heap.pop();
+    if (stamp[c.u] != c.stampU || stamp[c.v] != c.stampV) continue;
+    if (!collapse(c.u, c.v, false)) continue;
+    ring(c.v, ringV);
+    for (int n : ringV) offer(c.v, n), offer(n, c.v);
+  }
+
+  // Repair: a triangle that still folds somewhere in the morph loses an edge, if a collapse
+  // within the error bounds leaves fewer folds around it, or else has an edge flipped, if the
+  // flip stays within them and leaves fewer folds in the pair.
+  auto opposite = [&](int t, int p, int q) {  // the live triangle across edge p→q of t
+    for (int o : around[q])
+      if (o != t && !removed[o]) {
+        const auto& tri = mesh.triangles[o];
+        for (int k = 0; k < 3; ++k)
+          if (tri[k] == q && tri[(k + 1) % 3] == p) return o;
+      }
+    return -1;
+  };
+  auto flip = [&](int t, int k) {
+    const std::array<int, 3> one = mesh.triangles[t];
+    const int p = one[k], qv = one[(k + 1) % 3], r = one[(k + 2) % 3];
+    const int t2 = opposite(t, p, qv);
+    if (t2 < 0 || mesh.trianglePair[t2] != mesh.trianglePair[t]) return false;
+    const std::array<int, 3> two = mesh.triangles[t2];
+    const int k2 = static_cast<int>(std::find(two.begin(), two.end(), qv) - two.begin());
+    // No seam along p–q: the two triangles' corners at p agree on both sides, and at q.
+    const int pInT = 3 * t + k, qInT = 3 * t + (k + 1) % 3, qInT2 = 3 * t2 + k2, pInT2 = 3 * t2 + (k2 + 1) % 3;
+    if (!sameAttributes(pa.mesh, mesh.cornerA[pInT], mesh.cornerA[pInT2]) ||
+        !sameAttributes(pa.mesh, mesh.cornerA[qInT], mesh.cornerA[qInT2]) ||
+        !sameAttributes(pb.mesh, mesh.cornerB[pInT], mesh.cornerB[pInT2]) ||
+        !sameAttributes(pb.mesh, mesh.cornerB[qInT], mesh.cornerB[qInT2]))
+      return false;
+    const int s = two[(k2 + 2) % 3];
+    if (s == r) return false;
+    ring(r, ringU);
+    if (std::binary_search(ringU.begin(), ringU.end(), s)) return false;  // r–s is an edge already
+    const std::array<int, 3> n1 = {p, s, r}, n2 = {s, qv, r};
+    for (int side = 0; side < 2; ++side) {
+      const auto& x = side == 0 ? mesh.positionA : mesh.positionB;
+      if (segmentDistance(x[p], x[qv], x[r], x[s]) > options.maxFlipError * diag[side]) return false;
+      for (const auto& nt : {n1, n2}) {
+        const Vec3 after = normal(side, nt);
+        if (!(after.norm() > tiny[side])) return false;
+        for (const auto& ot : {one, two}) {
+          const Vec3 before = normal(side, ot);
+          if (before.norm() > tiny[side] && before.dot(after) < cosTurn * before.norm() * after.norm()) return false;
+        }
+      }
+    }
+    if (folds(n1) + folds(n2) >= folds(one) + folds(two)) return false;
+    const SurfacePoint cornerA[4] = {mesh.cornerA[3 * t + k], mesh.cornerA[3 * t + (k + 1) % 3],
+                                     mesh.cornerA[3 * t + (k + 2) % 3], mesh.cornerA[3 * t2 + (k2 + 2) % 3]};
+    const SurfacePoint cornerB[4] = {mesh.cornerB[3 * t + k], mesh.cornerB[3 * t + (k + 1) % 3],
+                                     mesh.cornerB[3 * t + (k + 2) % 3], mesh.cornerB[3 * t2 + (k2 + 2) % 3]};
+    const int order1[3] = {0, 3, 2}, order2[3] = {3, 1, 2};  // p s r, s q r
+    for (int c = 0; c < 3; ++c) {
+      mesh.cornerA[3 * t + c] = cornerA[order1[c]], mesh.cornerB[3 * t + c] = cornerB[order1[c]];
+      mesh.cornerA[3 * t2 + c] = cornerA[order2[c]], mesh.cornerB[3 * t2 + c] = cornerB[order2[c]];
+    }
+    mesh.triangles[t] = n1;
+    mesh.triangles[t2] = n2;
+    std::erase(around[qv], t);
+    std::erase(around[p], t2);
+    around[s].push_back(t);
+    around[r].push_back(t2);
+    return true;
+  };
+  for (int sweep = 0; options.keepMorphUnfolded && sweep < options.repairSweeps; ++sweep) {
+    int repaired = 0;
+    for (int t = 0; t < T; ++t) {
+      if (removed[t] || !folds(mesh.triangles[t])) continue;
+      bool done = false;
+      for (int k = 0; k < 3 && !done; ++k) {
+        const int i = mesh.triangles[t][k], j = mesh.triangles[t][(k + 1) % 3];
+        done = (cost(i, j) <= 1 && collapse(i, j, true)) || (cost(j, i) <= 1 && collapse(j, i, true));
+      }
+      for (int k = 0; k < 3 && !done; ++k) done = flip(t, k);
+      repaired += done;
+    }
+    st.foldsRepaired += repaired;
+    if (repaired == 0) break;
   }
 
   // Compact.

@@ -13,8 +13,20 @@
 // Kept: every vertex on a seam of either side (its corners differ in material, UVs or normal) —
 // seams stay exactly as they were; the link condition (the mesh stays closed, manifold, genus 0);
 // no triangle turns by more than `maxNormalTurn` or degenerates on either side.
+//
+// Folds (issue 6, item 5): a triangle folds when, somewhere along the bind-pose morph, it turns
+// against the blend of its two ends' normals (morph_metrics.h). Where the overlay is exact, that
+// is the correspondence's doing, not the triangulation's: every piece of one A triangle and one B
+// triangle carries the same linear map between the two, and whether u·I + (1 − u)·M folds does
+// not depend on the piece's shape (measured on cesium_man↔biped: the folding triangles turn their
+// tangent frame by 90–180° with an anisotropy of 10–100). A collapse, though, averages such maps,
+// and can fold a triangle that was not folding: no collapse may leave more folding triangles
+// around its vertex than before. Then repair sweeps try, on each triangle still folding, the
+// collapse of one of its edges (within the same bounds) or the flip of one (its diagonals at most
+// `maxFlipError` apart on both sides, no seam along it), where that leaves fewer folds.
 #pragma once
 
+#include "pairing/placement.h"
 #include "remesh/common_mesh.h"
 
 namespace sm {
@@ -22,6 +34,15 @@ namespace sm {
 struct SimplifyOptions {
   double maxError = 0.002;     // of each side's bounding-box diagonal, > 0
   double maxNormalTurn = 1.0;  // rad, in (0, π): how far a triangle's normal may turn per collapse
+  /// No collapse adds a triangle that folds in the morph (inverted at some u in (0, 1) with B
+  /// placed, morph_metrics.h), and afterwards up to repairSweeps sweeps collapse or flip edges of
+  /// the triangles that still fold, within the same bounds, where that leaves fewer folds.
+  bool keepMorphUnfolded = true;
+  int repairSweeps = 4;  // >= 0
+  /// How far a repair flip may move the surface (the distance between the quad's two diagonals),
+  /// of the diagonal, in (0, maxError]: on top of what the collapses moved it, so a small part of
+  /// the budget (with all of it, the default pair's sides ended 0.21 % off).
+  double maxFlipError = 0.0002;
   /// Throws InputError naming the first option out of range.
   void validate() const;
 };
@@ -30,12 +51,13 @@ struct SimplifyStats {
   int trianglesBefore = 0, trianglesAfter = 0;
   int verticesBefore = 0, verticesAfter = 0;
   int seamVertices = 0;  // kept because they lie on a seam
+  int foldsRepaired = 0;  // edges collapsed or flipped by the repair sweeps
   double seconds = 0;
 };
 
-/// Simplifies `mesh` in place (see above); `pa`, `pb` carry the sides' attributes.
-/// Cost: O(F log F).
+/// Simplifies `mesh` in place (see above); `pa`, `pb` carry the sides' attributes, `placement`
+/// puts B in A's frame for the morph (Alignment::placement). Cost: O(F log F).
 SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization& pa, const SphereParameterization& pb,
-                                 const SimplifyOptions& options = {});
+                                 const Similarity& placement, const SimplifyOptions& options = {});
 
 }  // namespace sm

@@ -17,7 +17,7 @@ Morph morphCharacters(const Alignment& alignment, const Character& a, const Sphe
   m.common = buildCommonMesh(alignment, pa, pb, options.remesh, progress);
   if (options.simplify) {
     report(progress, "simplify", 0);
-    m.simplified = simplifyCommonMesh(m.common, pa, pb, options.simplifyOptions);
+    m.simplified = simplifyCommonMesh(m.common, pa, pb, alignment.placement, options.simplifyOptions);
     report(progress, "simplify", 1);
   }
   report(progress, "measure", 0);
@@ -48,7 +48,8 @@ nlohmann::json morphToJson(const Morph& m, const Alignment& alignment) {
     const SimplifyStats& s = *m.simplified;
     j["simplify"] = {{"triangles_before", s.trianglesBefore}, {"triangles_after", s.trianglesAfter},
                      {"vertices_before", s.verticesBefore},   {"vertices_after", s.verticesAfter},
-                     {"seam_vertices", s.seamVertices},       {"seconds", s.seconds}};
+                     {"seam_vertices", s.seamVertices},       {"folds_repaired", s.foldsRepaired},
+                     {"seconds", s.seconds}};
   }
   j["major_spheres"] = alignment.pairs.size();
   // Which of alignCharacters' attempts went through.

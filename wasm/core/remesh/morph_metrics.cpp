@@ -19,6 +19,32 @@ double sizeShapeDistortion(const Vec3& a, const Vec3& b, const Vec3& c, const Ve
   return 1 - size * std::sqrt(std::min(shape, 1.0));
 }
 
+bool foldsInMorph(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0, const Vec3& b1, const Vec3& b2) {
+  const Vec3 e1 = b1 - b0, e2 = b2 - b0, d1 = (a1 - a0) - e1, d2 = (a2 - a0) - e2;
+  const Vec3 c0 = e1.cross(e2), c1 = d1.cross(e2) + e1.cross(d2), c2 = d1.cross(d2);  // n(u) = c0 + c1·u + c2·u²
+  const Vec3 na = (a1 - a0).cross(a2 - a0);
+  if (!(na.norm() > 0) || !(c0.norm() > 0)) return false;
+  const Vec3 nb = c0.normalized(), dn = na.normalized() - nb;  // blend: nb + dn·u
+  const double f[4] = {c0.dot(nb), c1.dot(nb) + c0.dot(dn), c2.dot(nb) + c1.dot(dn), c2.dot(dn)};
+  auto value = [&](double u) { return f[0] + u * (f[1] + u * (f[2] + u * f[3])); };
+  // The critical points: roots of f1 + 2·f2·u + 3·f3·u².
+  const double qa = 3 * f[3], qb = 2 * f[2], qc = f[1];
+  double roots[2];
+  int n = 0;
+  if (std::abs(qa) <= 1e-12 * (std::abs(qb) + std::abs(qc))) {
+    if (qb != 0) roots[n++] = -qc / qb;
+  } else if (const double disc = qb * qb - 4 * qa * qc; disc >= 0) {
+    const double q = -0.5 * (qb + std::copysign(std::sqrt(disc), qb));
+    roots[n++] = q / qa;
+    if (q != 0) roots[n++] = qc / q;
+  }
+  for (int i = 0; i < n; ++i)
+    if (roots[i] > 0 && roots[i] < 1 && value(roots[i]) < 0) return true;
+  for (int step = 1; step < 10; ++step)  // the measured steps, whatever the rounding of the roots
+    if (value(step / 10.0) < 0) return true;
+  return false;
+}
+
 MorphFigures measureMorph(std::span<const Vec3> a, std::span<const Vec3> b, std::span<const std::array<int, 3>> triangles) {
   if (a.size() != b.size()) throw InputError("morph figures: the two sides differ in vertex count");
   MorphFigures out;

@@ -22,6 +22,12 @@ namespace sm {
 /// ε of Eq. 7.3 for t̄ = (a2, b2, c2) against t = (a, b, c); 1 if either is degenerate. Cost: O(1).
 double sizeShapeDistortion(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& a2, const Vec3& b2, const Vec3& c2);
 
+/// Whether the triangle (a0, a1, a2) on A and (b0, b1, b2) on B (placed) is inverted, as above, at
+/// some u in (0, 1), not only at the measured steps: its normal along the morph is quadratic in u,
+/// the blend of the unit normals linear, so their dot product is a cubic, positive at both ends,
+/// whose minimum is at a root of its derivative. False if either end is degenerate. Cost: O(1).
+bool foldsInMorph(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0, const Vec3& b1, const Vec3& b2);
+
 struct MorphFigures {
   std::vector<double> u;              // 0, 0.1, …, 1
   std::vector<double> sizeShapeMean;  // mean blended ε over the triangles, per u
