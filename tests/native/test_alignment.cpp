@@ -501,7 +501,7 @@ namespace {
 // without it): item 4's invariants after merging and after alignment. Quadruped–hexapod's
 // hierarchical run is BuiltinQuadrupedAndHexapodByTheirFullPairingFile above. Left out because
 // they do not align yet (the issue notes say where they stop): fox–husky and fox–cesium_man in
-// both modes, and the piece-wise mode of horse–deer, alpaca–horse, deer–husky and quadruped–fox.
+// both modes, and the piece-wise mode of horse–deer and deer–husky.
 struct PairingCase {
   const char* name;
   bool piecewise;
@@ -578,6 +578,7 @@ INSTANTIATE_TEST_SUITE_P(Corpus, AlignPairingFile,
                                            PairingCase{"deer-husky", false}, PairingCase{"cesium_man-biped", false, false, true},
                                            PairingCase{"quadruped-fox", false, false, true},
                                            PairingCase{"cesium_man-biped", true}, PairingCase{"quadruped-hexapod", true},
+                                           PairingCase{"alpaca-horse", true}, PairingCase{"quadruped-fox", true},
                                            // suggest-pairs' pairings (fox-cesium_man's root does not align yet)
                                            PairingCase{"fox-husky", false, true}, PairingCase{"horse-deer", false, true},
                                            PairingCase{"alpaca-horse", false, true}, PairingCase{"deer-husky", false, true},
