@@ -181,6 +181,22 @@ CommonMesh buildCommonMesh(const Alignment& al, const SphereParameterization& pa
   return out;
 }
 
+namespace {
+template <class Value>
+Value blendAt(const std::vector<Value>& corner, const SurfacePoint& at) {
+  const Vec3f w = at.weights.cast<float>();
+  const std::size_t base = 3 * std::size_t(at.triangle);
+  return w[0] * corner[base] + w[1] * corner[base + 1] + w[2] * corner[base + 2];
+}
+}  // namespace
+
+Vec3f cornerNormalAt(const Mesh& from, const SurfacePoint& at) {
+  const Vec3f n = blendAt(from.cornerNormals, at);
+  return n.norm() > 0 ? Vec3f(n.normalized()) : from.cornerNormals[3 * std::size_t(at.triangle)];
+}
+Vec2f cornerUVAt(const Mesh& from, const SurfacePoint& at) { return blendAt(from.cornerUVs, at); }
+Vec4f cornerColorAt(const Mesh& from, const SurfacePoint& at) { return blendAt(from.cornerColors, at); }
+
 CommonSide commonSide(const CommonMesh& mesh, Side side, const SphereParameterization& p) {
   const std::vector<Vec3>& positions = side == Side::A ? mesh.positionA : mesh.positionB;
   const std::vector<SurfacePoint>& corners = side == Side::A ? mesh.cornerA : mesh.cornerB;
@@ -197,17 +213,10 @@ CommonSide commonSide(const CommonMesh& mesh, Side side, const SphereParameteriz
   std::vector<int> firstCorner(positions.size(), -1);
   for (std::size_t c = 0; c < 3 * T; ++c) {
     const SurfacePoint& at = corners[c];
-    const Vec3f w = at.weights.cast<float>();
-    const std::size_t base = 3 * std::size_t(at.triangle);
     if (c % 3 == 0) m.triangleMaterial[c / 3] = from.triangleMaterial[at.triangle];
-    if (from.hasNormals()) {
-      const Vec3f n = w[0] * from.cornerNormals[base] + w[1] * from.cornerNormals[base + 1] + w[2] * from.cornerNormals[base + 2];
-      m.cornerNormals[c] = n.norm() > 0 ? Vec3f(n.normalized()) : from.cornerNormals[base];
-    }
-    if (from.hasUVs())
-      m.cornerUVs[c] = w[0] * from.cornerUVs[base] + w[1] * from.cornerUVs[base + 1] + w[2] * from.cornerUVs[base + 2];
-    if (from.hasColors())
-      m.cornerColors[c] = w[0] * from.cornerColors[base] + w[1] * from.cornerColors[base + 1] + w[2] * from.cornerColors[base + 2];
+    if (from.hasNormals()) m.cornerNormals[c] = cornerNormalAt(from, at);
+    if (from.hasUVs()) m.cornerUVs[c] = cornerUVAt(from, at);
+    if (from.hasColors()) m.cornerColors[c] = cornerColorAt(from, at);
     int& first = firstCorner[mesh.triangles[c / 3][c % 3]];
     if (first < 0) first = static_cast<int>(c);
   }

@@ -76,6 +76,13 @@ enum class Side { A, B };
 /// `p` is that side's parameterization (its mesh carries the attributes). Cost: O(F).
 CommonSide commonSide(const CommonMesh& mesh, Side side, const SphereParameterization& p);
 
+/// One corner's attributes where it lies in `from` (a side's parameterization mesh), as commonSide
+/// gives them: the corner normals blended and re-normalized (the triangle's first one if the blend
+/// is 0), the UVs and colours blended. Only for a mesh that has them. Cost: O(1).
+Vec3f cornerNormalAt(const Mesh& from, const SurfacePoint& at);
+Vec2f cornerUVAt(const Mesh& from, const SurfacePoint& at);
+Vec4f cornerColorAt(const Mesh& from, const SurfacePoint& at);
+
 /// The topology of the common mesh (one closed, manifold, genus-0 piece is expected).
 TopologyReport commonMeshTopology(const CommonMesh& mesh);
 

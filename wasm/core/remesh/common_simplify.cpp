@@ -37,15 +37,6 @@ double squaredDistances(const Quadric& q, const Vec3& x) {
   return std::max(0.0, h.dot(q * h));
 }
 
-// Whether the corners' attributes on one side differ (a seam through the vertex).
-bool sameCorner(const Mesh& m, std::size_t c, std::size_t d) {
-  if (m.triangleMaterial[c / 3] != m.triangleMaterial[d / 3]) return false;
-  if (m.hasUVs() && (m.cornerUVs[c] - m.cornerUVs[d]).cwiseAbs().maxCoeff() > 1e-6f) return false;
-  if (m.hasNormals() && m.cornerNormals[c].dot(m.cornerNormals[d]) < 1 - 1e-6f) return false;
-  if (m.hasColors() && (m.cornerColors[c] - m.cornerColors[d]).cwiseAbs().maxCoeff() > 1e-6f) return false;
-  return true;
-}
-
 // The distance between segments p0p1 and q0q1 (closest points clamped to both; Ericson, Real-Time
 // Collision Detection §5.1.9). What flipping the diagonal p0p1 of a quad to q0q1 moves its
 // surface by, at most.
@@ -71,21 +62,13 @@ double segmentDistance(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec
   return ((p0 + d1 * s) - (q0 + d2 * t)).norm();
 }
 
-// Whether two corners at one vertex carry the same attributes on a side whose mesh is `m` (no seam
-// between them there).
+// Whether two corners at one vertex carry the same attributes on a side whose parameterization
+// mesh is `m` (no seam between them there), as commonSide gives them.
 bool sameAttributes(const Mesh& m, const SurfacePoint& x, const SurfacePoint& y) {
-  if (x.triangle == y.triangle && (x.weights - y.weights).cwiseAbs().maxCoeff() < 1e-9) return true;
   if (m.triangleMaterial[x.triangle] != m.triangleMaterial[y.triangle]) return false;
-  auto blend = [](const auto& values, const SurfacePoint& at) {
-    const std::size_t c = 3 * std::size_t(at.triangle);
-    return (at.weights[0] * values[c].template cast<double>() + at.weights[1] * values[c + 1].template cast<double>() +
-            at.weights[2] * values[c + 2].template cast<double>())
-        .eval();
-  };
-  if (m.hasUVs() && (blend(m.cornerUVs, x) - blend(m.cornerUVs, y)).cwiseAbs().maxCoeff() > 1e-6) return false;
-  if (m.hasNormals() && blend(m.cornerNormals, x).normalized().dot(blend(m.cornerNormals, y).normalized()) < 1 - 1e-6)
-    return false;
-  if (m.hasColors() && (blend(m.cornerColors, x) - blend(m.cornerColors, y)).cwiseAbs().maxCoeff() > 1e-6) return false;
+  if (m.hasUVs() && (cornerUVAt(m, x) - cornerUVAt(m, y)).cwiseAbs().maxCoeff() > 1e-6f) return false;
+  if (m.hasNormals() && cornerNormalAt(m, x).dot(cornerNormalAt(m, y)) < 1 - 1e-6f) return false;
+  if (m.hasColors() && (cornerColorAt(m, x) - cornerColorAt(m, y)).cwiseAbs().maxCoeff() > 1e-6f) return false;
   return true;
 }
 
@@ -124,12 +107,13 @@ SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization&
   // Seams of either side lock their vertices.
   std::vector<uint8_t> locked(V, 0);
   {
-    const Mesh sides[2] = {commonSide(mesh, Side::A, pa).mesh, commonSide(mesh, Side::B, pb).mesh};
     std::vector<int> first(V, -1);
     for (std::size_t c = 0; c < 3 * std::size_t(T); ++c) {
       const int v = mesh.triangles[c / 3][c % 3];
       if (first[v] < 0) first[v] = static_cast<int>(c);
-      else if (!sameCorner(sides[0], c, first[v]) || !sameCorner(sides[1], c, first[v])) locked[v] = 1;
+      else if (!sameAttributes(pa.mesh, mesh.cornerA[c], mesh.cornerA[first[v]]) ||
+               !sameAttributes(pb.mesh, mesh.cornerB[c], mesh.cornerB[first[v]]))
+        locked[v] = 1;
     }
   }
   st.seamVertices = static_cast<int>(std::count(locked.begin(), locked.end(), 1));
@@ -173,6 +157,13 @@ SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization&
   auto normal = [&](int s, const std::array<int, 3>& t) {
     return Vec3(((*x[s])[t[1]] - (*x[s])[t[0]]).cross((*x[s])[t[2]] - (*x[s])[t[0]]));
   };
+  // Whether triangle `after` may replace `before` on side s: not degenerate, not turned by more
+  // than maxNormalTurn (a degenerate `before` has no direction to keep).
+  auto keeps = [&](int s, const std::array<int, 3>& before, const std::array<int, 3>& after) {
+    const Vec3 was = normal(s, before), is = normal(s, after);
+    if (!(is.norm() > tiny[s])) return false;
+    return !(was.norm() > tiny[s] && was.dot(is) < cosTurn * was.norm() * is.norm());
+  };
 
   // Collapses u into v if it keeps the mesh valid (see the top of the header) and, with
   // keepMorphUnfolded, leaves fewer triangles folding in the morph around u than before
@@ -194,11 +185,8 @@ SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization&
       std::array<int, 3> moved = tri;
       for (int& a : moved)
         if (a == u) a = v;
-      for (int s = 0; s < 2; ++s) {
-        const Vec3 before = normal(s, tri), after = normal(s, moved);
-        if (!(after.norm() > tiny[s])) return false;
-        if (before.norm() > tiny[s] && before.dot(after) < cosTurn * before.norm() * after.norm()) return false;
-      }
+      for (int s = 0; s < 2; ++s)
+        if (!keeps(s, tri, moved)) return false;
       foldsAfter += folds(moved);
     }
     if (foldsAfter > foldsBefore - (gain ? 1 : 0)) return false;
@@ -274,14 +262,9 @@ SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization&
     for (int side = 0; side < 2; ++side) {
       const auto& x = side == 0 ? mesh.positionA : mesh.positionB;
       if (segmentDistance(x[p], x[qv], x[r], x[s]) > options.maxFlipError * diag[side]) return false;
-      for (const auto& nt : {n1, n2}) {
-        const Vec3 after = normal(side, nt);
-        if (!(after.norm() > tiny[side])) return false;
-        for (const auto& ot : {one, two}) {
-          const Vec3 before = normal(side, ot);
-          if (before.norm() > tiny[side] && before.dot(after) < cosTurn * before.norm() * after.norm()) return false;
-        }
-      }
+      for (const auto& nt : {n1, n2})
+        for (const auto& ot : {one, two})
+          if (!keeps(side, ot, nt)) return false;
     }
     if (folds(n1) + folds(n2) >= folds(one) + folds(two)) return false;
     const SurfacePoint cornerA[4] = {mesh.cornerA[3 * t + k], mesh.cornerA[3 * t + (k + 1) % 3],
