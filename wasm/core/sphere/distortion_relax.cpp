@@ -188,16 +188,12 @@ int relaxDistortion(SegmentSphere& sphere, const ProgressiveMesh& mesh, const Di
       };
       // Shape margin as in kernel_search.h: det >= margin · (longest chord)², or no worse than
       // now where a triangle is already below it.
-      auto quality = [&](const Vec3& x, const Vec3& p, const Vec3& q) {
-        const double l2 = longestChordSquared(x, p, q);
-        return l2 > 0 ? x.dot(p.cross(q)) / l2 : 0.0;
-      };
       double floor = options.margin;
-      for (const auto& [p, q] : corners) floor = std::min(floor, quality(X[v], X[p], X[q]));
+      for (const auto& [p, q] : corners) floor = std::min(floor, shapeMargin(X[v], X[p], X[q]));
       floor = std::max(floor, 0.0);
       auto inKernel = [&](const Vec3& x) {
         for (const auto& [p, q] : corners)
-          if (orientSphere(x, X[p], X[q]) <= 0 || quality(x, X[p], X[q]) < floor) return false;
+          if (orientSphere(x, X[p], X[q]) <= 0 || shapeMargin(x, X[p], X[q]) < floor) return false;
         return true;
       };
       // The energy's gradient in the chart y(u) = normalize(x + u1·e1 + u2·e2) around x.

@@ -45,9 +45,7 @@ void KernelSearch::setVertex(int v, bool placed) {
   if (placed && margin_ > 0) {
     const Vec3& x = sphere_[v];
     for (const auto& [p, q] : corners_) {
-      const Vec3 &P = sphere_[p], &Q = sphere_[q];
-      const double l2 = longestChordSquared(x, P, Q);
-      floor_ = std::min(floor_, l2 > 0 ? x.dot(P.cross(Q)) / l2 : 0.0);
+      floor_ = std::min(floor_, shapeMargin(x, sphere_[p], sphere_[q]));
     }
     floor_ = std::max(floor_, 0.0);
   }

@@ -38,6 +38,11 @@ double longestChordSquared(const Vec3& a, const Vec3& b, const Vec3& c) {
   return std::max({(a - b).squaredNorm(), (a - c).squaredNorm(), (b - c).squaredNorm()});
 }
 
+double shapeMargin(const Vec3& a, const Vec3& b, const Vec3& c) {
+  const double l2 = longestChordSquared(a, b, c);
+  return l2 > 0 ? a.dot(b.cross(c)) / l2 : 0.0;
+}
+
 double planarCornerAngle(const Vec3& at, const Vec3& b, const Vec3& c) {
   const Vec3 u = b - at, w = c - at;
   return std::atan2(u.cross(w).norm(), u.dot(w));

@@ -23,6 +23,9 @@ double planarArea(const Vec3& a, const Vec3& b, const Vec3& c);
 Eigen::Matrix2d planarEdges(const Vec3& a, const Vec3& b, const Vec3& c);
 /// The square of the triangle's longest edge: the shape margins compare det(a, b, c) against it.
 double longestChordSquared(const Vec3& a, const Vec3& b, const Vec3& c);
+/// det(a, b, c) / (longest chord)², 0 for coincident points: the shape margin that the kernel
+/// searches and relaxations keep triangles above (scale-free, negative when clockwise).
+double shapeMargin(const Vec3& a, const Vec3& b, const Vec3& c);
 /// Angle at `at` between the segments to b and to c (radians, [0, π]).
 double planarCornerAngle(const Vec3& at, const Vec3& b, const Vec3& c);
 
