@@ -72,13 +72,13 @@ test('Morph: a progress bar per stage, then the morph plays; u = 1 is A, u = 0 i
       }).observe(list, { subtree: true, attributes: true, childList: true });
     });
     await button.click();
-    await expect(panel.locator('.morph-stages li')).toHaveCount(10); // simplified: the page's default
-    await expect(panel.locator('.morph-stages progress')).toHaveCount(10);
+    await expect(panel.locator('.morph-stages li')).toHaveCount(11); // simplified: the page's default
+    await expect(panel.locator('.morph-stages progress')).toHaveCount(11);
     await page.waitForFunction(() => ['ready', 'failed'].includes(window.__spheremorph.state().morph.state), null, { timeout: MORPH_TIMEOUT });
     const { morph } = await state(page);
     expect(morph.state, morph.reason).toBe('ready');
     const seen = await page.evaluate(() => [...window.__morphStages]);
-    for (const stage of ['spheres of A', 'spheres of B', 'merge A', 'merge B', 'align', 'remesh', 'simplify', 'measure', 'write']) {
+    for (const stage of ['spheres of A', 'spheres of B', 'merge A', 'merge B', 'align', 'relax', 'remesh', 'simplify', 'measure', 'write']) {
       expect(seen, `stage ${stage} showed progress`).toContain(stage);
     }
     await expect(panel.locator('.morph-stages')).toBeHidden();

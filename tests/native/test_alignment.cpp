@@ -551,7 +551,7 @@ TEST_P(AlignPairingFile, KeepsTheInvariants) {
 // Issue 6, item 5 on cesium_man↔biped by its hand pairing (corpus): two rigs with different bone
 // rolls. With R⊥ started from R_pat (the dress poses, B placed in A's frame) and kept near it, the
 // geometric attempt goes through and the morph distorts less (Eq. 7.3 at u = ½) than the
-// piece-wise baseline's (measured unsimplified: 0.442 against 0.524).
+// piece-wise baseline's (measured unsimplified: 0.383 against 0.512).
 TEST(AlignCharacters, CesiumManToBipedHierarchicalMorphDistortsLessThanPiecewise) {
   const std::optional<sm::Character> a = smtest::characterByStem("cesium_man"), b = smtest::characterByStem("biped");
   SM_REQUIRE_CORPUS(std::string(a ? "present" : ""));
@@ -568,6 +568,36 @@ TEST(AlignCharacters, CesiumManToBipedHierarchicalMorphDistortsLessThanPiecewise
     const sm::Alignment al = sm::alignCharacters(pa, pb, major, sm::placementOfB(major, a->skeleton, b->skeleton), options);
     if (!piecewise) EXPECT_NEAR(al.boneAxisWindow, kPi / 4, 1e-15);  // the first attempt went through
     epsilon[piecewise] = sm::morphCharacters(al, *a, pa, *b, pb, {}).figures.sizeShapeMeanU05;
+    if (piecewise) continue;
+
+    // The correspondence relaxation (remesh/correspondence_relax.h), which the morph above ran:
+    // the boundaries stay put bit for bit, the moved spheres stay bijective, the folds it
+    // measures go down; and without it, the morph folds more and distorts more (measured
+    // unsimplified: 4 692 most inverted and ε 0.396 without, 3 852 and 0.383 with).
+    sm::Alignment relaxed = al;
+    int before = 0, after = 0;
+    for (std::size_t p = 0; p < relaxed.pairs.size(); ++p) {
+      const sm::CorrespondenceRelaxStats st = sm::relaxCorrespondence(relaxed.pairs[p], al.placement);
+      before += st.foldsBefore, after += st.foldsAfter;
+      for (const auto side : {&sm::AlignedPair::a, &sm::AlignedPair::b}) {
+        const sm::SegmentSphere& was = (al.pairs[p].*side).aligned;
+        const sm::SegmentSphere& now = (relaxed.pairs[p].*side).aligned;
+        for (int v : was.parentLoop) EXPECT_EQ(now.sphere[v], was.sphere[v]);
+        for (const auto& shield : was.shields)
+          for (int v : shield.loop) EXPECT_EQ(now.sphere[v], was.sphere[v]);
+        EXPECT_TRUE(sm::isBijective(now)) << "pair " << p;
+      }
+    }
+    std::printf("cesium_man-biped: folding own triangles before the relaxation %d, after %d\n", before, after);
+    EXPECT_LT(after, 0.7 * before);
+    sm::MorphOptions off;
+    off.relax.enabled = false;
+    const sm::Morph with = sm::morphCharacters(al, *a, pa, *b, pb, {}), without = sm::morphCharacters(al, *a, pa, *b, pb, off);
+    std::printf("cesium_man-biped: most inverted %d with the relaxation, %d without; ε %.4f and %.4f\n",
+                with.figures.invertedMorphedMax, without.figures.invertedMorphedMax, with.figures.sizeShapeMeanU05,
+                without.figures.sizeShapeMeanU05);
+    EXPECT_LT(with.figures.invertedMorphedMax, 0.85 * without.figures.invertedMorphedMax);
+    EXPECT_LT(with.figures.sizeShapeMeanU05, without.figures.sizeShapeMeanU05);
   }
   std::printf("cesium_man-biped: ε at u = ½ hierarchical %.4f, piece-wise %.4f\n", epsilon[0], epsilon[1]);
   EXPECT_LT(epsilon[0], epsilon[1]);

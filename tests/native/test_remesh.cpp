@@ -321,6 +321,20 @@ TEST(MorphMetrics, FoldsAnywhereInTheMorphNotOnlyAtTheMeasuredSteps) {
   EXPECT_FALSE(sm::foldsInMorph(a0, a1, a2, b0, b1, b1));  // degenerate at one end: not measured
 }
 
+// The fold margin: for T = diag(−2, −½) both ends face +z with area ½, so the ratio is the
+// morph's z-normal (3u − 2)(1.5u − 0.5) = 4.5u² − 4.5u + 1, least at u = ½: −⅛. A triangle against
+// itself keeps 1 all the way; a rigid turn stays positive; the fold between two measured steps
+// above is caught.
+TEST(MorphMetrics, FoldMarginIsTheLeastNormalRatioAlongTheMorph) {
+  const sm::Vec3 a0(0, 0, 0), a1(1, 0, 0), a2(0, 1, 0);
+  EXPECT_NEAR(sm::morphFoldMargin(a0, a1, a2, a0, sm::Vec3(-2, 0, 0), sm::Vec3(0, -0.5, 0)), -0.125, 1e-9);
+  EXPECT_NEAR(sm::morphFoldMargin(a0, a1, a2, a0, a1, a2), 1, 1e-12);
+  const sm::Mat3 r(Eigen::AngleAxisd(2.9, sm::Vec3(0.2, 0.1, 1).normalized()));
+  EXPECT_GT(sm::morphFoldMargin(a0, a1, a2, r * a0, r * a1, r * a2), 0);
+  EXPECT_LT(sm::morphFoldMargin(a0, a1, a2, a0, sm::Vec3(-1.381, 0, 0), sm::Vec3(0, -1.0833, 0)), 0);
+  EXPECT_EQ(sm::morphFoldMargin(a0, a1, a2, a0, a1, a1), 1);  // degenerate at one end: not measured
+}
+
 namespace {
 
 // A closed cube of side 1, each face cut into an n × n grid, as one side's parameterization mesh

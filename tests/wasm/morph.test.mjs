@@ -41,7 +41,7 @@ test('morph of the default pair: one closed genus-0 common mesh, both sides exac
   });
   assert.equal(answer.ok, true, answer.error);
   const m = answer.morph;
-  assert.deepEqual([...new Set(stages)], ['merge A', 'merge B', 'align', 'remesh', 'simplify', 'measure', 'write']);
+  assert.deepEqual([...new Set(stages)], ['merge A', 'merge B', 'align', 'relax', 'remesh', 'simplify', 'measure', 'write']);
   assert.equal(m.mode, 'hierarchical');
   assert.equal(m.major_spheres, 2);
   assert.equal(m.closed, true);

@@ -8,7 +8,7 @@ const NAME = 'morph-panel';
 
 /** The stages of a morph run in order, with simplification or without. */
 export function morphStages(simplify) {
-  return ['spheres of A', 'spheres of B', 'merge A', 'merge B', 'align', 'remesh', ...(simplify ? ['simplify'] : []), 'measure', 'write', 'display'];
+  return ['spheres of A', 'spheres of B', 'merge A', 'merge B', 'align', 'relax', 'remesh', ...(simplify ? ['simplify'] : []), 'measure', 'write', 'display'];
 }
 
 /** The figures of a morph (the core's `morph` answer) in one line. */

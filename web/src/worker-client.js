@@ -129,7 +129,7 @@ export class WorkerClient {
    * Aligns both slots (as align) and builds their morph (stage 5), options {alpha, beta, piecewise,
    * simplify}; resolves with {ok: true, morph, glb} (morph: the figures of `spheremorph morph
    * --json`; glb: an ArrayBuffer, the morph GLB) or a refusal of the pairing {ok: false, error,
-   * pair}; rejects with the core's error. Progress stages: align's, then "remesh", "simplify",
+   * pair}; rejects with the core's error. Progress stages: align's, then "relax", "remesh", "simplify",
    * "measure", "write".
    */
   morph(pairing, options, onProgress) {

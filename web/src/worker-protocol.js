@@ -42,7 +42,7 @@
 //                                                     CLI's `morph --json`; glb: ArrayBuffer, the
 //                                                     morph as `morph -o` writes it, transferred)
 //                                                     or a refusal as align's. Its progress
-//                                                     stages: align's, then "remesh", "simplify",
+//                                                     stages: align's, then "relax", "remesh", "simplify",
 //                                                     "measure", "write"
 //   {type: 'error', id, message}                      the request failed (id null: the core did
 //                                                     not start); the slot keeps what it had

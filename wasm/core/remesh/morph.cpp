@@ -5,6 +5,7 @@
 namespace sm {
 
 void MorphOptions::validate() const {
+  relax.validate();
   remesh.validate();
   if (simplify) simplifyOptions.validate();
 }
@@ -14,7 +15,17 @@ Morph morphCharacters(const Alignment& alignment, const Character& a, const Sphe
                       const ProgressFn& progress) {
   options.validate();
   Morph m;
-  m.common = buildCommonMesh(alignment, pa, pb, options.remesh, progress);
+  const CorrespondenceRelaxOptions& relax = options.relax;
+  Alignment relaxed;  // the alignment with its correspondence relaxed (correspondence_relax.h)
+  if (relax.enabled) {
+    report(progress, "relax", 0);
+    relaxed = alignment;
+    for (std::size_t p = 0; p < relaxed.pairs.size(); ++p) {
+      m.relaxation.push_back(relaxCorrespondence(relaxed.pairs[p], alignment.placement, relax));
+      report(progress, "relax", double(p + 1) / relaxed.pairs.size());
+    }
+  }
+  m.common = buildCommonMesh(relax.enabled ? relaxed : alignment, pa, pb, options.remesh, progress);
   if (options.simplify) {
     report(progress, "simplify", 0);
     m.simplified = simplifyCommonMesh(m.common, pa, pb, alignment.placement, options.simplifyOptions);
@@ -52,6 +63,12 @@ nlohmann::json morphToJson(const Morph& m, const Alignment& alignment) {
                      {"seconds", s.seconds}};
   }
   j["major_spheres"] = alignment.pairs.size();
+  nlohmann::json relax = nlohmann::json::array();
+  for (const CorrespondenceRelaxStats& r : m.relaxation)
+    relax.push_back({{"side", r.side}, {"free_vertices", r.freeVertices}, {"sweeps", r.sweeps},
+                     {"energy_before", r.energyBefore}, {"energy_after", r.energyAfter},
+                     {"folds_before", r.foldsBefore}, {"folds_after", r.foldsAfter}, {"seconds", r.seconds}});
+  j["correspondence_relaxation"] = relax;
   // Which of alignCharacters' attempts went through.
   j["bone_axis_window"] = alignment.boneAxisWindow;
   j["shield_layout"] = alignment.layout;

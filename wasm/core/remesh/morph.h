@@ -13,11 +13,13 @@
 #include "remesh/common_mesh.h"
 #include "remesh/common_mesh_json.h"
 #include "remesh/common_simplify.h"
+#include "remesh/correspondence_relax.h"
 #include "remesh/morph_metrics.h"
 
 namespace sm {
 
 struct MorphOptions {
+  CorrespondenceRelaxOptions relax;
   CommonMeshOptions remesh;
   bool simplify = false;
   SimplifyOptions simplifyOptions;
@@ -25,6 +27,7 @@ struct MorphOptions {
 };
 
 struct Morph {
+  std::vector<CorrespondenceRelaxStats> relaxation;  // per major pair (MorphOptions::relax)
   CommonMesh common;
   std::optional<SimplifyStats> simplified;  // with MorphOptions::simplify
   CommonMeshExactness exactness;
@@ -32,7 +35,7 @@ struct Morph {
 };
 
 /// The morph of `alignment` (of `pa`, A's parameterization of `a`, and `pb`, B's of `b`).
-/// Progress: stages "remesh", "simplify" (with options.simplify), "measure".
+/// Progress: stages "relax" (with options.relax.enabled), "remesh", "simplify" (with options.simplify), "measure".
 /// Throws InputError for options out of range, InvariantError if the common mesh breaks one.
 /// Cost: buildCommonMesh's, plus O(F log F) to simplify and O(F) to measure.
 Morph morphCharacters(const Alignment& alignment, const Character& a, const SphereParameterization& pa,

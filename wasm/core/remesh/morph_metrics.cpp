@@ -45,6 +45,31 @@ bool foldsInMorph(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0
   return false;
 }
 
+double morphFoldMargin(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0, const Vec3& b1, const Vec3& b2) {
+  const Vec3 e1 = b1 - b0, e2 = b2 - b0, d1 = (a1 - a0) - e1, d2 = (a2 - a0) - e2;
+  const Vec3 c0 = e1.cross(e2), c1 = d1.cross(e2) + e1.cross(d2), c2 = d1.cross(d2);
+  const Vec3 na = (a1 - a0).cross(a2 - a0);
+  const double la = na.norm(), lb = c0.norm();
+  if (!(la > 0) || !(lb > 0)) return 1;
+  const Vec3 nb = c0 / lb, dn = na / la - nb;
+  const double f[4] = {c0.dot(nb), c1.dot(nb) + c0.dot(dn), c2.dot(nb) + c1.dot(dn), c2.dot(dn)};
+  // The ratio's minimum: on a grid, refined about the best sample by golden sections where it is
+  // below ½.
+  auto ratio = [&](double u) { return (f[0] + u * (f[1] + u * (f[2] + u * f[3]))) / ((1 - u) * lb + u * la); };
+  constexpr int kGrid = 16;
+  double best = 1, at = 0;
+  for (int i = 1; i < kGrid; ++i)
+    if (const double r = ratio(double(i) / kGrid); r < best) best = r, at = double(i) / kGrid;
+  if (at == 0 || best >= 0.5) return best;
+  double lo = at - 1.0 / kGrid, hi = at + 1.0 / kGrid;
+  constexpr double kGolden = 0.6180339887498949;
+  for (int i = 0; i < 16; ++i) {
+    const double m1 = hi - kGolden * (hi - lo), m2 = lo + kGolden * (hi - lo);
+    if (ratio(m1) < ratio(m2)) hi = m2; else lo = m1;
+  }
+  return std::min(best, ratio(0.5 * (lo + hi)));
+}
+
 MorphFigures measureMorph(std::span<const Vec3> a, std::span<const Vec3> b, std::span<const std::array<int, 3>> triangles) {
   if (a.size() != b.size()) throw InputError("morph figures: the two sides differ in vertex count");
   MorphFigures out;

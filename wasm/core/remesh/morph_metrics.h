@@ -28,6 +28,13 @@ double sizeShapeDistortion(const Vec3& a, const Vec3& b, const Vec3& c, const Ve
 /// whose minimum is at a root of its derivative. False if either end is degenerate. Cost: O(1).
 bool foldsInMorph(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0, const Vec3& b1, const Vec3& b2);
 
+/// How far the same triangle is from folding in the morph: the least, over u in [0, 1], of the
+/// cubic above divided by the blend of the two ends' doubled areas, (1 − u)·|n_B| + u·|n_A|; 1 at
+/// both ends, negative exactly where foldsInMorph finds a fold (up to rounding). 1 if either end
+/// is degenerate. Values of ½ and more are a grid's least (u = k/16), those below it are refined
+/// to 1e-6 in u. Cost: O(1).
+double morphFoldMargin(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0, const Vec3& b1, const Vec3& b2);
+
 struct MorphFigures {
   std::vector<double> u;              // 0, 0.1, …, 1
   std::vector<double> sizeShapeMean;  // mean blended ε over the triangles, per u

@@ -1,0 +1,92 @@
+// The correspondence relaxation of the aligned spheres, before they are overlaid (issue 6).
+//
+// What the morph sees of an alignment is its relative map: a point of A's surface goes to the
+// point of B's surface at the same place on the pair's sphere. The exact alignment pulls each
+// side's loops to the common ones and leaves each side's own map anisotropic there, in its own
+// way; where the two sides' anisotropies disagree, the relative map shears and turns, and the
+// bind-pose morph folds: a linear blend u·I + (1 − u)·M folds exactly when M has negative real
+// eigenvalues, a turn of over ~125° at anisotropy 10 (a pure turn never folds). Relaxing each
+// side alone for its own distortion does not remove that: it is the relative map that must be
+// faithful.
+//
+// Per major pair, this moves the free vertices of one side on the sphere — the finer side, whose
+// triangles then mostly lie inside one triangle of the other, where the relative map is affine
+// and equal to the one this measures — with the other side fixed, minimizing
+//
+//   E = Σ_t  C(M_t) + λ·(a_t + 1/a_t) + w_fold·[t folds in the morph]
+//
+//  - M_t: the linear map from t's 3D triangle to its image, the triangle of the points of the
+//    other side's surface at t's corners' places on the sphere (B placed in A's frame);
+//  - C = (σ1² + σ2²) / (2·σ1·σ2), the MIPS distortion of M_t; a_t = det M_t / k, k the pair's
+//    image area per own area; [folds] foldsInMorph of t's two sides (morph_metrics.h); an image
+//    that faces against the other surface costs `flipCost`.
+//
+// The morph term looks at the overlay's pieces themselves: every piece of a moving triangle t and
+// a fixed triangle g carries one linear map, t's corners to where g's own map (extrapolated)
+// puts them, so the term tries t against the g at each of its corners and at its centre. The
+// chord image alone said that the folds fell by half where the overlay's did not move.
+//
+// Vertex by vertex: a finite-difference gradient in a tangent chart, a step along it halved
+// until E decreases. Measured, not hoped: the relaxation stops in a local minimum with folds
+// left (cesium_man↔biped's Shin.L keeps most of its folds), so it lowers the figure but does
+// not make it 0; and moving the coarser side, or both, does worse (the chord image of a coarse
+// triangle is far from the pieces it is cut into). Invariants (checked): the boundaries never move (loop vertices, the other
+// side's inserted vertices, representative copies, the cap), so they still coincide; every
+// triangle of the moving sphere stays strictly counter-clockwise by the exact predicate and
+// keeps the shape margin (kernel_search.h), so it stays bijective; every free vertex stays inside
+// the other side's own triangles. The figure that this serves is the morph's (morph_metrics.h):
+// the relaxation is measured by it, not by its own energy.
+//
+// Cost: O(sweeps · F · walk length).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "align/hierarchical_alignment.h"
+#include "pairing/placement.h"
+
+namespace sm {
+
+struct CorrespondenceRelaxOptions {
+  bool enabled = true;
+  int maxSweeps = 12;        // >= 0
+  double areaWeight = 1;     // λ >= 0
+  /// The morph term: w_fold · ((τ − m) / τ)² where the fold margin m (morphFoldMargin) of a
+  /// triangle against any piece it was tried on is below τ; m < 0 is a fold.
+  double foldCost = 4;       // w_fold >= 0
+  double foldMargin = 0.25;  // τ in (0, 1]
+  double flipCost = 100;     // >= 0
+  double step = 0.25;        // first step: this share of the vertex's shortest arc, in (0, 0.5]
+  double tolerance = 1e-3;   // stop when a sweep lowers E by less than this fraction
+  /// A vertex is visited again only after it or a neighbour moved more than this share of its
+  /// shortest arc.
+  double settled = 1e-3;
+  /// det(x, p, q) >= margin · (longest chord)² (or no worse than before), as kernel_search.h,
+  /// but wider: the overlay's traces go wrong along a needle of a moved sphere (1e-5 left
+  /// cesium_man↔biped's Chest with one that made two of B's triangles overlap).
+  double margin = 1e-2;
+  /// Throws InputError naming the first option out of range.
+  void validate() const;
+};
+
+struct CorrespondenceRelaxStats {
+  int side = -1;  // 0: A's sphere moved, 1: B's; −1: not run
+  int freeVertices = 0;
+  int sweeps = 0;
+  double energyBefore = 0, energyAfter = 0;  // E over the moving side's own triangles
+  int foldsBefore = 0, foldsAfter = 0;       // own triangles with a fold margin below 0
+  double seconds = 0;
+};
+
+/// The vertices that stay where they are: every one that is not an own vertex off the loops
+/// (loop and inserted vertices, representative copies, the cap, any corner of a shield or cap
+/// triangle).
+std::vector<uint8_t> fixedVertices(const SegmentSphere& s);
+
+/// Relaxes `pair`'s correspondence (its spheres as alignCharacters left them), B placed in A's
+/// frame by `placement`. InvariantError if the moving sphere is not bijective at the end.
+CorrespondenceRelaxStats relaxCorrespondence(AlignedPair& pair, const Similarity& placement,
+                                             const CorrespondenceRelaxOptions& options = {});
+
+}  // namespace sm
