@@ -160,6 +160,29 @@ TEST(SphereOverlay, SharedLoopVerticesAreNotCutAndOnlyTheInsertedRegionIsCovered
     }
 }
 
+// Two B edges leave P 5e-5 rad apart and cross A's edge 1e-5 rad from P, where they are less
+// than the snap apart: the second trace goes through the first's crossing, and the needle between
+// them is empty along their shared edge. Its region is found from an edge that only it has (the
+// flood used to start from the shared first edge, in its neighbour's region, and threw "overlap").
+TEST(SphereOverlay, ANeedleWhoseEdgesShareTheirFirstCrossingKeepsItsRegion) {
+  const TestSphere a = octaSphere(0);
+  const sm::Vec3 P = sm::Vec3(1, 1, 1.4e-5).normalized(), Q = sm::Vec3(1, 1, -1).normalized();
+  const sm::Vec3 n = P.cross(Q).normalized();
+  const sm::Vec3 R = (Q + 5e-5 * n).normalized(), S = (Q + 0.3 * n).normalized();
+  const TestSphere b{{P, Q, R, S}, {{0, 1, 2}, {0, 2, 3}}};
+  ASSERT_GT(sm::orientSphere(P, Q, R), 0);
+  const sm::SphereOverlay o = sm::overlaySpheres(a.view(), b.view(), std::vector<uint8_t>{1, 1}, {});
+  EXPECT_EQ(o.crossings, 2);  // one of the three crossings is shared
+  double area[2] = {0, 0};
+  for (std::size_t f = 0; f < o.triangles.size(); ++f) {
+    const auto& [i, j, k] = o.triangles[f];
+    if (o.triangleB[f] >= 0) area[o.triangleB[f]] += sm::sphericalArea(o.positions[i], o.positions[j], o.positions[k]);
+  }
+  EXPECT_NEAR(area[0], sm::sphericalArea(P, Q, R), 1e-9);
+  EXPECT_NEAR(area[1], sm::sphericalArea(P, R, S), 1e-9);
+  EXPECT_NEAR(totalArea(o), 4 * std::numbers::pi, 1e-9);
+}
+
 TEST(SphereOverlay, CentralProjectionBarycentricsOfPointsOnTheSphere) {
   const sm::Vec3 p(1, 0, 0), q(0, 1, 0), r(0, 0, 1);
   EXPECT_NEAR((sm::sphereBarycentric(sm::Vec3(1, 1, 1).normalized(), p, q, r) - sm::Vec3(1, 1, 1) / 3).norm(), 0, 1e-15);

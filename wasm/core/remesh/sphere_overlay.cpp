@@ -1,9 +1,10 @@
 #include "remesh/sphere_overlay.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <unordered_map>
-#include <unordered_set>
+#include <vector>
 
 #include "common/error.h"
 #include "mesh/predicates.h"
@@ -263,7 +264,10 @@ SphereOverlay overlaySpheres(const SphereMeshView& a, const SphereMeshView& b, s
   }
 
   // B's edges, each traced from its lower end.
-  std::unordered_set<std::uint64_t> constrained;           // refinement edges on B's edges
+  // Refinement edges on B's edges, with how many of B's edges run along each: two B edges that
+  // leave one vertex less than `snap` apart share their first edges (the second trace goes
+  // through the first's crossings), and the sliver between them is empty there.
+  std::unordered_map<std::uint64_t, int> constrained;
   std::unordered_map<std::uint64_t, std::vector<int>> chains;  // B edge → refinement vertices, from its lower B end
   for (std::size_t bt = 0; bt < b.triangles.size(); ++bt) {
     if (!insert[bt]) continue;
@@ -358,22 +362,29 @@ SphereOverlay overlaySpheres(const SphereMeshView& a, const SphereMeshView& b, s
                                " found nothing ahead");
         }
       }
-      for (std::size_t i = 0; i + 1 < chain.size(); ++i) constrained.insert(edgeKey(chain[i], chain[i + 1]));
+      for (std::size_t i = 0; i + 1 < chain.size(); ++i) ++constrained[edgeKey(chain[i], chain[i + 1])];
     }
   }
 
-  // Each inserted B triangle's region: flood from its first corner's side, up to the chains.
+  // Each inserted B triangle's region: flood from the left of one of its chains' edges that no
+  // other B edge runs along, up to the chains.
   out.triangleB.assign(m.t.size(), -1);
   std::vector<int> stack;
   for (std::size_t bt = 0; bt < b.triangles.size(); ++bt) {
     if (!insert[bt]) continue;
-    const int b0 = b.triangles[bt][0], b1 = b.triangles[bt][1];
-    const std::vector<int>& chain = chains[edgeKey(b0, b1)];
-    const int f0 = at[b0], next = b0 < b1 ? chain[1] : chain[chain.size() - 2];
     int seed = -1;
-    for (const auto& c : m.fan(f0))
-      if (m.t[c.f][(c.k + 1) % 3] == next) seed = c.f;
-    SM_ASSERT(seed >= 0, "a chain's first edge is an edge of the refinement");
+    for (int k = 0; k < 3 && seed < 0; ++k) {
+      const int b0 = b.triangles[bt][k], b1 = b.triangles[bt][(k + 1) % 3];
+      std::vector<int> chain = chains[edgeKey(b0, b1)];
+      if (b0 > b1) std::reverse(chain.begin(), chain.end());  // from b0 to b1: the region on its left
+      for (std::size_t i = 0; i + 1 < chain.size() && seed < 0; ++i) {
+        if (constrained[edgeKey(chain[i], chain[i + 1])] != 1) continue;
+        for (const auto& c : m.fan(chain[i]))
+          if (m.t[c.f][(c.k + 1) % 3] == chain[i + 1]) seed = c.f;
+        SM_ASSERT(seed >= 0, "a chain's edge is an edge of the refinement");
+      }
+    }
+    if (seed < 0) continue;  // every edge shared: the triangle covers nothing of the refinement
     stack.assign(1, seed);
     out.triangleB[seed] = static_cast<int>(bt);
     while (!stack.empty()) {

@@ -7,7 +7,9 @@
 // triangles it crosses, the great arc splitting every edge it crosses at the crossing. Only the
 // edges the arc actually meets are visited, never all pairs. Afterwards every B edge is a chain
 // of edges of the result, every A edge too, so every result triangle lies in one A triangle and
-// in at most one B triangle (the region the chains of a B triangle close is flood-filled).
+// in at most one B triangle (the region the chains of a B triangle close is flood-filled, from
+// an edge of its chains that no other B edge runs along: two B edges that leave a vertex closer
+// than the snap share their first pieces, and a needle between them is empty there).
 //
 // Shared vertices: where both meshes have a vertex at one point (the coincident boundary loops
 // after the exact alignment), B's vertex is given as A's (`shared`), and a B edge between two
