@@ -62,10 +62,10 @@ struct CorrespondenceRelaxOptions {
   /// A vertex is visited again only after it or a neighbour moved more than this share of its
   /// shortest arc.
   double settled = 1e-3;
-  /// det(x, p, q) >= margin · (longest chord)² (or no worse than before), as kernel_search.h,
-  /// but wider: the overlay's traces go wrong along a needle of a moved sphere (1e-5 left
-  /// cesium_man↔biped's Chest with one that made two of B's triangles overlap).
-  double margin = 1e-2;
+  /// det(x, p, q) >= margin · (longest chord)² (or no worse than before), as kernel_search.h.
+  /// cesium_man↔biped, simplified, most inverted / ε: 1e-2 347 / 0.390, 1e-3 323 / 0.389, 1e-5
+  /// 317 / 0.390 (a needle there first showed the overlay's shared-trace case, sphere_overlay.h).
+  double margin = 1e-3;
   /// Throws InputError naming the first option out of range.
   void validate() const;
 };
