@@ -13,13 +13,14 @@
 // triangles then mostly lie inside one triangle of the other, where the relative map is affine
 // and equal to the one this measures — with the other side fixed, minimizing
 //
-//   E = Σ_t  C(M_t) + λ·(a_t + 1/a_t) + w_fold·[t folds in the morph]
+//   E = Σ_t  C(M_t) + λ·(a_t + 1/a_t) + w_fold·((τ − m_t) / τ)²   (the last where m_t < τ)
 //
 //  - M_t: the linear map from t's 3D triangle to its image, the triangle of the points of the
 //    other side's surface at t's corners' places on the sphere (B placed in A's frame);
 //  - C = (σ1² + σ2²) / (2·σ1·σ2), the MIPS distortion of M_t; a_t = det M_t / k, k the pair's
-//    image area per own area; [folds] foldsInMorph of t's two sides (morph_metrics.h); an image
-//    that faces against the other surface costs `flipCost`.
+//    image area per own area; an image that faces against the other surface costs `flipCost`;
+//  - m_t: t's fold margin in the morph (morphFoldMargin, morph_metrics.h: negative where it
+//    folds), the least over the overlay pieces below.
 //
 // The morph term looks at the overlay's pieces themselves: every piece of a moving triangle t and
 // a fixed triangle g carries one linear map, t's corners to where g's own map (extrapolated)
@@ -30,8 +31,10 @@
 // until E decreases. Measured, not hoped: the relaxation stops in a local minimum with folds
 // left (cesium_man↔biped's Shin.L keeps most of its folds), so it lowers the figure but does
 // not make it 0; and moving the coarser side, or both, does worse (the chord image of a coarse
-// triangle is far from the pieces it is cut into). Invariants (checked): the boundaries never move (loop vertices, the other
-// side's inserted vertices, representative copies, the cap), so they still coincide; every
+// triangle is far from the pieces it is cut into).
+//
+// Invariants (checked): the boundaries never move (loop vertices, the other side's inserted
+// vertices, representative copies, the cap), so they still coincide; every
 // triangle of the moving sphere stays strictly counter-clockwise by the exact predicate and
 // keeps the shape margin (kernel_search.h), so it stays bijective; every free vertex stays inside
 // the other side's own triangles. The figure that this serves is the morph's (morph_metrics.h):
