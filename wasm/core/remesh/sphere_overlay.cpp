@@ -1,6 +1,5 @@
 #include "remesh/sphere_overlay.h"
 
-#include <algorithm>
 #include <cmath>
 #include <string>
 #include <unordered_map>
@@ -375,12 +374,15 @@ SphereOverlay overlaySpheres(const SphereMeshView& a, const SphereMeshView& b, s
     int seed = -1;
     for (int k = 0; k < 3 && seed < 0; ++k) {
       const int b0 = b.triangles[bt][k], b1 = b.triangles[bt][(k + 1) % 3];
-      std::vector<int> chain = chains[edgeKey(b0, b1)];
-      if (b0 > b1) std::reverse(chain.begin(), chain.end());  // from b0 to b1: the region on its left
-      for (std::size_t i = 0; i + 1 < chain.size() && seed < 0; ++i) {
-        if (constrained[edgeKey(chain[i], chain[i + 1])] != 1) continue;
-        for (const auto& c : m.fan(chain[i]))
-          if (m.t[c.f][(c.k + 1) % 3] == chain[i + 1]) seed = c.f;
+      const std::vector<int>& chain = chains[edgeKey(b0, b1)];
+      const std::size_t n = chain.size();
+      // Walked from b0 to b1 (the chain runs from the lower end): the region is on its left.
+      auto walked = [&](std::size_t i) { return b0 < b1 ? chain[i] : chain[n - 1 - i]; };
+      for (std::size_t i = 0; i + 1 < n && seed < 0; ++i) {
+        const int from = walked(i), to = walked(i + 1);
+        if (constrained.find(edgeKey(from, to))->second != 1) continue;
+        for (const auto& c : m.fan(from))
+          if (m.t[c.f][(c.k + 1) % 3] == to) seed = c.f;
         SM_ASSERT(seed >= 0, "a chain's edge is an edge of the refinement");
       }
     }
