@@ -19,13 +19,33 @@ double sizeShapeDistortion(const Vec3& a, const Vec3& b, const Vec3& c, const Ve
   return 1 - size * std::sqrt(std::min(shape, 1.0));
 }
 
-bool foldsInMorph(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0, const Vec3& b1, const Vec3& b2) {
+namespace {
+
+// The morph's normal against the blend of the end normals, n(u)·(n̂_B + (n̂_A − n̂_B)·u), as the
+// cubic's coefficients f (f[0] + f[1]·u + …), with the ends' doubled areas; false if either end
+// is degenerate.
+struct NormalCubic {
+  double f[4];
+  double areaA, areaB;
+};
+bool normalCubic(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0, const Vec3& b1, const Vec3& b2,
+                 NormalCubic& out) {
   const Vec3 e1 = b1 - b0, e2 = b2 - b0, d1 = (a1 - a0) - e1, d2 = (a2 - a0) - e2;
   const Vec3 c0 = e1.cross(e2), c1 = d1.cross(e2) + e1.cross(d2), c2 = d1.cross(d2);  // n(u) = c0 + c1·u + c2·u²
   const Vec3 na = (a1 - a0).cross(a2 - a0);
-  if (!(na.norm() > 0) || !(c0.norm() > 0)) return false;
-  const Vec3 nb = c0.normalized(), dn = na.normalized() - nb;  // blend: nb + dn·u
-  const double f[4] = {c0.dot(nb), c1.dot(nb) + c0.dot(dn), c2.dot(nb) + c1.dot(dn), c2.dot(dn)};
+  out.areaA = na.norm(), out.areaB = c0.norm();
+  if (!(out.areaA > 0) || !(out.areaB > 0)) return false;
+  const Vec3 nb = c0 / out.areaB, dn = na / out.areaA - nb;  // blend: nb + dn·u
+  out.f[0] = c0.dot(nb), out.f[1] = c1.dot(nb) + c0.dot(dn), out.f[2] = c2.dot(nb) + c1.dot(dn), out.f[3] = c2.dot(dn);
+  return true;
+}
+
+}  // namespace
+
+bool foldsInMorph(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0, const Vec3& b1, const Vec3& b2) {
+  NormalCubic cubic;
+  if (!normalCubic(a0, a1, a2, b0, b1, b2, cubic)) return false;
+  const double* f = cubic.f;
   auto value = [&](double u) { return f[0] + u * (f[1] + u * (f[2] + u * f[3])); };
   // The critical points: roots of f1 + 2·f2·u + 3·f3·u².
   const double qa = 3 * f[3], qb = 2 * f[2], qc = f[1];
@@ -46,13 +66,10 @@ bool foldsInMorph(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0
 }
 
 double morphFoldMargin(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0, const Vec3& b1, const Vec3& b2) {
-  const Vec3 e1 = b1 - b0, e2 = b2 - b0, d1 = (a1 - a0) - e1, d2 = (a2 - a0) - e2;
-  const Vec3 c0 = e1.cross(e2), c1 = d1.cross(e2) + e1.cross(d2), c2 = d1.cross(d2);
-  const Vec3 na = (a1 - a0).cross(a2 - a0);
-  const double la = na.norm(), lb = c0.norm();
-  if (!(la > 0) || !(lb > 0)) return 1;
-  const Vec3 nb = c0 / lb, dn = na / la - nb;
-  const double f[4] = {c0.dot(nb), c1.dot(nb) + c0.dot(dn), c2.dot(nb) + c1.dot(dn), c2.dot(dn)};
+  NormalCubic cubic;
+  if (!normalCubic(a0, a1, a2, b0, b1, b2, cubic)) return 1;
+  const double* f = cubic.f;
+  const double la = cubic.areaA, lb = cubic.areaB;
   // The ratio's minimum: on a grid, refined about the best sample by golden sections where it is
   // below ½.
   auto ratio = [&](double u) { return (f[0] + u * (f[1] + u * (f[2] + u * f[3]))) / ((1 - u) * lb + u * la); };
