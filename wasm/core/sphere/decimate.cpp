@@ -10,14 +10,26 @@
 
 namespace sm {
 
-double collapseCostOf(const ProgressiveMesh& mesh, const std::vector<Vec3>& position, int from, int to,
-                      double curvatureFloor, bool* folds) {
-  if (!mesh.isCollapseOk(from, to)) return std::numeric_limits<double>::infinity();
-  double angleSum = 0, arSum = 0;
-  bool flip = false;
+namespace {
+
+// Σ of the 3D corner angles at `from`: Eq. 5.1's curvature, the same for every target.
+double angleSumAt(const ProgressiveMesh& mesh, const std::vector<Vec3>& position, int from) {
+  double angleSum = 0;
   for (const int* t = mesh.vertexTrianglesBegin(from); t != mesh.vertexTrianglesEnd(from); ++t) {
     const auto [p, q] = mesh.oppositeEdge(*t, from);
     angleSum += planarCornerAngle(position[from], position[p], position[q]);
+  }
+  return angleSum;
+}
+
+// Eq. 5.1 with the angle sum at `from` given.
+double collapseCostWith(const ProgressiveMesh& mesh, const std::vector<Vec3>& position, int from, int to,
+                        double angleSum, double curvatureFloor, bool* folds) {
+  if (!mesh.isCollapseOk(from, to)) return std::numeric_limits<double>::infinity();
+  double arSum = 0;
+  bool flip = false;
+  for (const int* t = mesh.vertexTrianglesBegin(from); t != mesh.vertexTrianglesEnd(from); ++t) {
+    const auto [p, q] = mesh.oppositeEdge(*t, from);
     if (p == to || q == to) continue;  // removed by the collapse
     const Vec3 before = (position[p] - position[from]).cross(position[q] - position[from]);
     const Vec3 after = (position[p] - position[to]).cross(position[q] - position[to]);
@@ -31,6 +43,13 @@ double collapseCostOf(const ProgressiveMesh& mesh, const std::vector<Vec3>& posi
   }
   if (folds) *folds = flip;
   return collapseCost(arSum, angleDefect(angleSum), curvatureFloor);
+}
+
+}  // namespace
+
+double collapseCostOf(const ProgressiveMesh& mesh, const std::vector<Vec3>& position, int from, int to,
+                      double curvatureFloor, bool* folds) {
+  return collapseCostWith(mesh, position, from, to, angleSumAt(mesh, position, from), curvatureFloor, folds);
 }
 
 void decimateToBaseShape(SegmentSphere& sphere, ProgressiveMesh& mesh, const DecimateOptions& options) {
@@ -61,10 +80,11 @@ void decimateToBaseShape(SegmentSphere& sphere, ProgressiveMesh& mesh, const Dec
     if (!mesh.isVertexActive(v) || !sphere.isMovable(v)) return;
     mesh.ring(v, ring);
     Entry best{std::numeric_limits<double>::infinity(), v, -1, stamp[v]};
+    const double angleSum = angleSumAt(mesh, sphere.position, v);
     for (int w : ring) {
       if (!target(w)) continue;
       bool folds = false;
-      double c = collapseCostOf(mesh, sphere.position, v, w, options.curvatureFloor, &folds);
+      double c = collapseCostWith(mesh, sphere.position, v, w, angleSum, options.curvatureFloor, &folds);
       if (folds) c += kFoldPenalty;
       // A target of low degree would, on the way back, leave v's kernel a thin wedge at the
       // target (v takes nearly all of its triangles): prefer targets of degree 6 and more.
