@@ -107,8 +107,8 @@ class HalfwayLoop {
     delta_.resize(n);
     for (std::size_t k = 0; k < n; ++k) {
       const double ta = angle(a_[k], centreA_, uA_, vA_), tb = angle(b_[k], centreB_, uB_, vB_);
-      thetaA_[k] = k == 0 ? ta : thetaA_[k - 1] + wrap(ta - thetaA_[k - 1]);
-      delta_[k] = k == 0 ? wrap(tb - ta) : delta_[k - 1] + wrap(tb - ta - delta_[k - 1]);
+      thetaA_[k] = k == 0 ? ta : thetaA_[k - 1] + wrapSigned(ta - thetaA_[k - 1]);
+      delta_[k] = k == 0 ? wrapSigned(tb - ta) : delta_[k - 1] + wrapSigned(tb - ta - delta_[k - 1]);
     }
   }
   /// The target at weight w of the point at fraction f ∈ [0, 1) from common vertex k towards k + 1;
@@ -122,8 +122,8 @@ class HalfwayLoop {
     if (!polar_) return slerp(pa, pb, w);
     if (shrink == 1 && w == 0) return pa;
     if (shrink == 1 && w == 1) return pb;
-    const double ta = thetaA_[k] + wrap(angle(pa, centreA_, uA_, vA_) - thetaA_[k]);
-    const double d = delta_[k] + wrap(angle(pb, centreB_, uB_, vB_) - ta - delta_[k]);
+    const double ta = thetaA_[k] + wrapSigned(angle(pa, centreA_, uA_, vA_) - thetaA_[k]);
+    const double d = delta_[k] + wrapSigned(angle(pb, centreB_, uB_, vB_) - ta - delta_[k]);
     const double phi = ta + w * d;
     const double r = shrink * ((1 - w) * arcLength(centreA_, pa) + w * arcLength(centreB_, pb));
     const Vec3 c = slerp(centreA_, centreB_, w);
@@ -132,7 +132,6 @@ class HalfwayLoop {
   }
 
  private:
-  static double wrap(double x) { return std::remainder(x, 2 * M_PI); }
   static double angle(const Vec3& p, const Vec3& c, const Vec3& u, const Vec3& v) {
     const Vec3 t = p - p.dot(c) * c;
     return std::atan2(t.dot(v), t.dot(u));

@@ -1,6 +1,9 @@
 // Linear-algebra vocabulary of the core (Eigen, double precision unless noted).
 #pragma once
 
+#include <cmath>
+#include <numbers>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <span>
@@ -33,6 +36,9 @@ struct Transform {
 inline Vec3 transformPoint(const Mat4& m, const Vec3& p) {
   return m.topLeftCorner<3, 3>() * p + m.topRightCorner<3, 1>();
 }
+
+/// An angle difference reduced to [−π, π]: the nearest multiple of 2π taken off (std::remainder).
+inline double wrapSigned(double x) { return std::remainder(x, 2 * std::numbers::pi); }
 
 /// The smallest rotation taking unit vector `from` onto unit vector `to` (a half turn about an
 /// axis orthogonal to both when they are antipodal).

@@ -66,10 +66,6 @@ std::vector<double> harmonicWeight(const SegmentSphere& s, const Graph& graph, c
   return w;
 }
 
-double wrapAngle(double d) {
-  return std::remainder(d, 2 * std::numbers::pi);
-}
-
 // Shield `shield`'s twist about the axis from the cap to it, unwrapped from the parent loop over
 // the segment's own triangles: each own vertex's polar angle on the sphere about the chord from
 // the cap to the shield's centre, minus its 3D polar angle about the line from the parent loop's
@@ -96,21 +92,21 @@ double shieldWinding(const SegmentSphere& s, const SegmentSphere::Shield& shield
       const int v = s.triangles[t][k], w = s.triangles[t][(k + 1) % 3];
       next[v].push_back(w), next[w].push_back(v);
       if (std::isnan(d[v]))
-        d[v] = wrapAngle(polarAngle(axis, s.sphere[v]) - polarAngle(axis, onto * (s.frame.transpose() * (s.position[v] - from))));
+        d[v] = wrapSigned(polarAngle(axis, s.sphere[v]) - polarAngle(axis, onto * (s.frame.transpose() * (s.position[v] - from))));
     }
   }
   std::vector<int> queue{s.parentLoop.front()};
   unwrapped[queue[0]] = d[queue[0]];
   for (std::size_t i = 0; i < queue.size(); ++i)
     for (int w : next[queue[i]])
-      if (std::isnan(unwrapped[w])) unwrapped[w] = unwrapped[queue[i]] + wrapAngle(d[w] - d[queue[i]]), queue.push_back(w);
+      if (std::isnan(unwrapped[w])) unwrapped[w] = unwrapped[queue[i]] + wrapSigned(d[w] - d[queue[i]]), queue.push_back(w);
   auto mean = [&](const std::vector<int>& loop) {
     double sum = 0;
     for (int v : loop) sum += unwrapped[v];
     return sum / double(loop.size());
   };
   const double parent = mean(s.parentLoop);
-  return mean(shield.loop) - (parent - wrapAngle(parent));
+  return mean(shield.loop) - (parent - wrapSigned(parent));
 }
 
 double largest(const std::vector<double>& values) {
