@@ -39,3 +39,35 @@ test('the query form ?a=&b= takes relative URLs; pairs naming missing joints are
   await expect(page.locator('#errors .error')).toContainText('no such joint');
   expect(s.pairs.length).toBe(1);
 });
+
+test('the link carries the Align and Morph settings that differ from their defaults', async ({ page }) => {
+  await openApp(page, '#a=builtin:biped&b=builtin:quadruped&alpha=0.6&piecewise=1&simplify=0');
+  await expect(page.locator('.align-alpha')).toHaveValue('0.6');
+  await expect(page.locator('.align-beta')).toHaveValue('0.2');
+  await expect(page.locator('.align-piecewise')).toBeChecked();
+  await expect(page.locator('.morph-simplify')).not.toBeChecked();
+
+  // A setting changed by hand goes into the hash; one set back to its default leaves it.
+  await page.locator('.align-beta').fill('0.35');
+  await page.locator('.align-beta').dispatchEvent('change');
+  await expect.poll(() => new URL(page.url()).hash).toContain('beta=0.35');
+  let hash = new URL(page.url()).hash;
+  expect(hash).toContain('alpha=0.6');
+  expect(hash).toContain('piecewise=1');
+  expect(hash).toContain('simplify=0');
+  await page.locator('.align-alpha').fill('0.8');
+  await page.locator('.align-alpha').dispatchEvent('change');
+  await page.locator('.morph-simplify').check();
+  await expect.poll(() => new URL(page.url()).hash).not.toContain('simplify');
+  hash = new URL(page.url()).hash;
+  expect(hash).not.toContain('alpha');
+  expect(hash).toContain('beta=0.35');
+
+  // The link reproduces them on a fresh page; an unreadable one is said and left at its default.
+  await page.goto('about:blank');
+  await openApp(page, `${hash}&alpha=much`);
+  await expect(page.locator('.align-beta')).toHaveValue('0.35');
+  await expect(page.locator('.align-alpha')).toHaveValue('0.8');
+  await expect(page.locator('.align-piecewise')).toBeChecked();
+  await expect(page.locator('#errors .error')).toContainText('alpha in the link must be a number');
+});

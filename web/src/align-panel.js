@@ -83,6 +83,23 @@ export class AlignPanel {
     return readOptions(this.alpha, this.beta, this.piecewise);
   }
 
+  /** The settings {alpha, beta, piecewise} as they are set, unchecked (for the link). */
+  settings() {
+    return { alpha: Number(this.alpha.value), beta: Number(this.beta.value), piecewise: this.piecewise.checked };
+  }
+
+  /** Sets those of {alpha, beta, piecewise} that are given (a link being opened). */
+  applySettings({ alpha, beta, piecewise }) {
+    if (alpha !== undefined) this.alpha.value = String(alpha);
+    if (beta !== undefined) this.beta.value = String(beta);
+    if (piecewise !== undefined) this.piecewise.checked = piecewise;
+  }
+
+  /** Calls `handler` whenever α, β or piece-wise is changed by hand. */
+  onSettingsChange(handler) {
+    for (const input of [this.alpha, this.beta, this.piecewise]) input.addEventListener('change', handler);
+  }
+
   /** Whether Align may be pressed. */
   setEnabled(enabled) {
     this.button.disabled = !enabled;

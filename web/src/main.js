@@ -16,7 +16,7 @@ import { SpherePanel, describeSphere } from './sphere-panel.js';
 import { SphereView } from './sphere-view.js';
 import { fetchSource, isLocal, readFile } from './sources.js';
 import { ErrorArea, PairsList, SidePanel, acceptDrops } from './ui.js';
-import { DEFAULT_SOURCES, readUrlState, writeUrlState } from './url-state.js';
+import { DEFAULT_SETTINGS, DEFAULT_SOURCES, readUrlState, writeUrlState } from './url-state.js';
 import { DISPLAY_HEIGHT, STAND_WIDTH, STAND_X, Viewer } from './viewer.js';
 import { WorkerClient } from './worker-client.js';
 
@@ -166,6 +166,9 @@ const morphPanel = new MorphPanel($('#morph-panel'), {
   onScale: (s) => withMorphView((view) => view.setUserScale(s)),
   onClips: (iA, iB) => withMorphView((view) => view.setClips(iA, iB)),
 });
+
+alignPanel.onSettingsChange(() => writeUrl());
+morphPanel.simplify.addEventListener('change', () => writeUrl());
 
 const pairsList = new PairsList($('#pairs-list'), $('#pair-check'), (i) => {
   try {
@@ -870,9 +873,14 @@ function refresh() {
   pairsList.render(pairing.list());
   if (document.activeElement !== pairsText) pairsText.value = JSON.stringify(pairing.toJSON());
   viewer?.redraw();
-  if (!restoring && bothLoaded()) {
-    writeUrlState({ sources: { A: sides.A.source, B: sides.B.source }, pairs: pairing.toJSON() });
-  }
+  writeUrl();
+}
+
+/** The setup into the hash (not while a link is being applied, nor before both sides show). */
+function writeUrl() {
+  if (restoring || !bothLoaded()) return;
+  const settings = { ...alignPanel.settings(), simplify: morphPanel.simplify.checked };
+  writeUrlState({ sources: { A: sides.A.source, B: sides.B.source }, pairs: pairing.toJSON(), settings });
 }
 pairing.onChange(() => {
   refresh();
@@ -886,6 +894,10 @@ async function restore(initial) {
   restoring = true;
   const wanted = readUrlState();
   reportAll(wanted.problems);
+  // A link without a setting means its default: the page writes only the ones that differ.
+  const settings = { ...DEFAULT_SETTINGS, ...wanted.settings };
+  alignPanel.applySettings(settings);
+  morphPanel.simplify.checked = settings.simplify;
   await Promise.all(
     SIDES.map(async (side) => {
       const source = wanted.sources[side];

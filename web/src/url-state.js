@@ -1,6 +1,10 @@
 // The page's setup in the URL, so a link reproduces it.
 //
 //   #a=<source>&b=<source>&pairs=<url-encoded JSON {"pairs": [["jointOfA", "jointOfB"], ...]}>
+//    [&alpha=<number>&beta=<number>&piecewise=1&simplify=0]
+//
+// The settings of Align and Morph (Eq. 6.5's α and β, the piece-wise baseline, simplification)
+// are written only where they differ from their defaults, so a plain link stays short.
 //
 // A <source> is `builtin:<id>` (biped, quadruped, hexapod: public/characters/<id>.glb), an
 // http(s) URL, or a URL relative to the page. A file loaded from disk cannot be in a link; it is
@@ -12,10 +16,34 @@
 const NAME = 'url-state';
 
 export const DEFAULT_SOURCES = Object.freeze({ A: 'builtin:biped', B: 'builtin:quadruped' });
+export const DEFAULT_SETTINGS = Object.freeze({ alpha: 0.8, beta: 0.2, piecewise: false, simplify: true });
+
+// Reads the settings a hash gives; each missing one is left out, each unreadable one is a problem.
+function readSettings(hash, problems) {
+  const settings = {};
+  for (const key of ['alpha', 'beta']) {
+    const text = hash.get(key);
+    if (text === null) continue;
+    const value = Number(text);
+    if (text.trim() === '' || !Number.isFinite(value) || value < 0) {
+      problems.push(`${NAME}: ${key} in the link must be a number >= 0, not "${text}"; using ${DEFAULT_SETTINGS[key]}`);
+    } else {
+      settings[key] = value;
+    }
+  }
+  for (const key of ['piecewise', 'simplify']) {
+    const text = hash.get(key);
+    if (text === null) continue;
+    if (text === '1' || text === '0') settings[key] = text === '1';
+    else problems.push(`${NAME}: ${key} in the link must be 1 or 0, not "${text}"; using ${DEFAULT_SETTINGS[key] ? 1 : 0}`);
+  }
+  return settings;
+}
 
 /**
- * Reads the setup from a location. Returns {sources: {A, B}, pairs: object|null, problems: []}.
- * Sources missing from the URL are the defaults.
+ * Reads the setup from a location. Returns {sources: {A, B}, pairs: object|null, settings,
+ * problems: []}. Sources missing from the URL are the defaults; `settings` holds only those the
+ * hash gives ({alpha, beta, piecewise, simplify}).
  */
 export function readUrlState(location = window.location) {
   const problems = [];
@@ -34,14 +62,26 @@ export function readUrlState(location = window.location) {
       pairs = null;
     }
   }
-  return { sources, pairs, problems };
+  const settings = readSettings(hash, problems);
+  return { sources, pairs, settings, problems };
 }
 
-/** The hash for a setup ({sources: {A, B}, pairs}); ':' and '/' of sources stay readable. */
-export function hashFor({ sources, pairs }) {
+/**
+ * The hash for a setup ({sources: {A, B}, pairs, settings}); ':' and '/' of sources stay
+ * readable. Settings equal to their defaults (or not valid numbers) are left out.
+ */
+export function hashFor({ sources, pairs, settings = {} }) {
   const encode = (value) => encodeURIComponent(value).replace(/%3A/gi, ':').replace(/%2F/gi, '/');
   const parts = [`a=${encode(sources.A)}`, `b=${encode(sources.B)}`];
   if (pairs) parts.push(`pairs=${encodeURIComponent(JSON.stringify(pairs))}`);
+  for (const key of ['alpha', 'beta']) {
+    const value = settings[key];
+    if (Number.isFinite(value) && value >= 0 && value !== DEFAULT_SETTINGS[key]) parts.push(`${key}=${value}`);
+  }
+  for (const key of ['piecewise', 'simplify']) {
+    const value = settings[key];
+    if (typeof value === 'boolean' && value !== DEFAULT_SETTINGS[key]) parts.push(`${key}=${value ? 1 : 0}`);
+  }
   return `#${parts.join('&')}`;
 }
 
