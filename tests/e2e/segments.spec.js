@@ -16,6 +16,9 @@ async function expectOverlayOnCharacter(page, side, tolerance = 1e-3) {
 }
 
 test('the default pair is segmented: trees, overlay toggle, hover labels, highlight', async ({ page }) => {
+  // Six steps on both characters: about 20 s alone, but 47 s once in CI beside align.spec.js's
+  // WASM work on the other worker, past the default 45 s. A time budget, not a figure tested.
+  test.setTimeout(90_000);
   await openApp(page);
   await pause(page);
   const A = await segmented(page, 'A');
