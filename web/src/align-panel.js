@@ -88,6 +88,11 @@ export class AlignPanel {
     return { alpha: Number(this.alpha.value), beta: Number(this.beta.value), piecewise: this.piecewise.checked };
   }
 
+  /** The settings {alpha, beta, piecewise} as the page starts with them (its inputs' defaults). */
+  defaultSettings() {
+    return { alpha: Number(this.alpha.defaultValue), beta: Number(this.beta.defaultValue), piecewise: this.piecewise.defaultChecked };
+  }
+
   /** Sets those of {alpha, beta, piecewise} that are given (a link being opened). */
   applySettings({ alpha, beta, piecewise }) {
     if (alpha !== undefined) this.alpha.value = String(alpha);

@@ -16,7 +16,7 @@ import { SpherePanel, describeSphere } from './sphere-panel.js';
 import { SphereView } from './sphere-view.js';
 import { fetchSource, isLocal, readFile } from './sources.js';
 import { ErrorArea, PairsList, SidePanel, acceptDrops } from './ui.js';
-import { DEFAULT_SETTINGS, DEFAULT_SOURCES, readUrlState, writeUrlState } from './url-state.js';
+import { DEFAULT_SOURCES, readUrlState, writeUrlState } from './url-state.js';
 import { DISPLAY_HEIGHT, STAND_WIDTH, STAND_X, Viewer } from './viewer.js';
 import { WorkerClient } from './worker-client.js';
 
@@ -167,6 +167,8 @@ const morphPanel = new MorphPanel($('#morph-panel'), {
   onClips: (iA, iB) => withMorphView((view) => view.setClips(iA, iB)),
 });
 
+// The Align and Morph settings a link leaves out: as the page's controls start.
+const DEFAULT_SETTINGS = Object.freeze({ ...alignPanel.defaultSettings(), simplify: morphPanel.simplify.defaultChecked });
 alignPanel.onSettingsChange(() => writeUrl());
 morphPanel.simplify.addEventListener('change', () => writeUrl());
 
@@ -880,7 +882,7 @@ function refresh() {
 function writeUrl() {
   if (restoring || !bothLoaded()) return;
   const settings = { ...alignPanel.settings(), simplify: morphPanel.simplify.checked };
-  writeUrlState({ sources: { A: sides.A.source, B: sides.B.source }, pairs: pairing.toJSON(), settings });
+  writeUrlState({ sources: { A: sides.A.source, B: sides.B.source }, pairs: pairing.toJSON(), settings, defaults: DEFAULT_SETTINGS });
 }
 pairing.onChange(() => {
   refresh();

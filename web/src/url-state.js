@@ -4,7 +4,8 @@
 //    [&alpha=<number>&beta=<number>&piecewise=1&simplify=0]
 //
 // The settings of Align and Morph (Eq. 6.5's α and β, the piece-wise baseline, simplification)
-// are written only where they differ from their defaults, so a plain link stays short.
+// are written only where they differ from their defaults (the page's controls own those), so a
+// plain link stays short.
 //
 // A <source> is `builtin:<id>` (biped, quadruped, hexapod: public/characters/<id>.glb), an
 // http(s) URL, or a URL relative to the page. A file loaded from disk cannot be in a link; it is
@@ -16,7 +17,6 @@
 const NAME = 'url-state';
 
 export const DEFAULT_SOURCES = Object.freeze({ A: 'builtin:biped', B: 'builtin:quadruped' });
-export const DEFAULT_SETTINGS = Object.freeze({ alpha: 0.8, beta: 0.2, piecewise: false, simplify: true });
 
 // Reads the settings a hash gives; each missing one is left out, each unreadable one is a problem.
 function readSettings(hash, problems) {
@@ -26,7 +26,7 @@ function readSettings(hash, problems) {
     if (text === null) continue;
     const value = Number(text);
     if (text.trim() === '' || !Number.isFinite(value) || value < 0) {
-      problems.push(`${NAME}: ${key} in the link must be a number >= 0, not "${text}"; using ${DEFAULT_SETTINGS[key]}`);
+      problems.push(`${NAME}: ${key} in the link must be a number >= 0, not "${text}"; using its default`);
     } else {
       settings[key] = value;
     }
@@ -35,7 +35,7 @@ function readSettings(hash, problems) {
     const text = hash.get(key);
     if (text === null) continue;
     if (text === '1' || text === '0') settings[key] = text === '1';
-    else problems.push(`${NAME}: ${key} in the link must be 1 or 0, not "${text}"; using ${DEFAULT_SETTINGS[key] ? 1 : 0}`);
+    else problems.push(`${NAME}: ${key} in the link must be 1 or 0, not "${text}"; using its default`);
   }
   return settings;
 }
@@ -67,20 +67,20 @@ export function readUrlState(location = window.location) {
 }
 
 /**
- * The hash for a setup ({sources: {A, B}, pairs, settings}); ':' and '/' of sources stay
- * readable. Settings equal to their defaults (or not valid numbers) are left out.
+ * The hash for a setup ({sources: {A, B}, pairs, settings, defaults}); ':' and '/' of sources
+ * stay readable. Settings equal to their `defaults` (or not valid numbers) are left out.
  */
-export function hashFor({ sources, pairs, settings = {} }) {
+export function hashFor({ sources, pairs, settings = {}, defaults = {} }) {
   const encode = (value) => encodeURIComponent(value).replace(/%3A/gi, ':').replace(/%2F/gi, '/');
   const parts = [`a=${encode(sources.A)}`, `b=${encode(sources.B)}`];
   if (pairs) parts.push(`pairs=${encodeURIComponent(JSON.stringify(pairs))}`);
   for (const key of ['alpha', 'beta']) {
     const value = settings[key];
-    if (Number.isFinite(value) && value >= 0 && value !== DEFAULT_SETTINGS[key]) parts.push(`${key}=${value}`);
+    if (Number.isFinite(value) && value >= 0 && value !== defaults[key]) parts.push(`${key}=${value}`);
   }
   for (const key of ['piecewise', 'simplify']) {
     const value = settings[key];
-    if (typeof value === 'boolean' && value !== DEFAULT_SETTINGS[key]) parts.push(`${key}=${value ? 1 : 0}`);
+    if (typeof value === 'boolean' && value !== defaults[key]) parts.push(`${key}=${value ? 1 : 0}`);
   }
   return `#${parts.join('&')}`;
 }
