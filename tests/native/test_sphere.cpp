@@ -270,6 +270,37 @@ TEST(SphereProgressiveMesh, CollapseSplitRoundTripRestoresTheExactMesh) {
   EXPECT_EQ(mesh.activeVertices(), c.mesh.vertexCount());
 }
 
+// A split undone by collapseAgain leaves the mesh as it was before the split, slot by slot, and
+// the same split then goes on as if nothing had happened.
+TEST(SphereProgressiveMesh, CollapseAgainRedoesTheLastSplitExactly) {
+  const sm::Character c = sm::builtinCharacters().front().make();
+  sm::SegmentSphere sphere = sm::buildWholeSphereMesh(c.mesh, c.skeleton.mainRoot());
+  sm::ProgressiveMesh mesh(static_cast<int>(sphere.vertexSource.size()), sphere.triangles);
+  sm::decimateToBaseShape(sphere, mesh);
+  int splits = 0;
+  while (mesh.splitsLeft() > 0) {
+    const std::vector<std::array<int, 3>> before = mesh.triangles();
+    const int vertices = mesh.activeVertices(), triangles = mesh.activeTriangles(), left = mesh.splitsLeft();
+    const sm::CollapseRecord split = mesh.splitLast();
+    if (++splits % 97 == 0) {
+      const sm::CollapseRecord redone = mesh.collapseAgain();
+      EXPECT_EQ(redone.from, split.from);
+      EXPECT_EQ(redone.to, split.to);
+      EXPECT_FALSE(mesh.isVertexActive(split.from));
+      EXPECT_EQ(mesh.degree(split.from), 0);
+      ASSERT_EQ(mesh.triangles(), before) << "split " << splits;
+      EXPECT_EQ(mesh.activeVertices(), vertices);
+      EXPECT_EQ(mesh.activeTriangles(), triangles);
+      EXPECT_EQ(mesh.splitsLeft(), left);
+      const auto problems = mesh.validate();
+      ASSERT_TRUE(problems.empty()) << problems.front();
+      EXPECT_EQ(mesh.splitLast().from, split.from);
+    }
+  }
+  EXPECT_TRUE(mesh.validate().empty());
+  EXPECT_EQ(mesh.triangles(), c.mesh.triangles);
+}
+
 TEST(SphereProgressiveMesh, LinkConditionRefusesTheTetrahedron) {
   sm::ProgressiveMesh tet(4, {{0, 1, 2}, {0, 2, 3}, {0, 3, 1}, {1, 3, 2}});
   EXPECT_TRUE(tet.validate().empty());

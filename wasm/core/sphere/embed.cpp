@@ -9,6 +9,7 @@
 #include "sphere/kernel_center.h"
 #include "sphere/sphere_check.h"
 #include "sphere/spherical_geometry.h"
+#include "sphere/untangle.h"
 
 namespace sm {
 namespace {
@@ -114,6 +115,24 @@ void relaxPair(SegmentSphere& s, const ProgressiveMesh& mesh, KernelSearch& sear
   }
 }
 
+// v and its movable neighbours, each to the deepest point of its kernel where that fattens its
+// thinnest triangle (untangle.h: fattenVertex), two rounds. Returns the moves made.
+int moveRingAside(SegmentSphere& s, const ProgressiveMesh& mesh, int v, std::vector<int>& ring,
+                  std::vector<std::array<Vec3, 2>>& edges) {
+  mesh.ring(v, ring);
+  ring.push_back(v);
+  std::vector<std::array<int, 3>> around;
+  int moved = 0;
+  for (int round = 0; round < 2; ++round)
+    for (int w : ring) {
+      if (!s.isMovable(w)) continue;
+      around.clear();
+      for (const int* t = mesh.vertexTrianglesBegin(w); t != mesh.vertexTrianglesEnd(w); ++t) around.push_back(mesh.triangle(*t));
+      moved += fattenVertex(s, w, around, edges);
+    }
+  return moved;
+}
+
 // 3D area per unit sphere area over the active non-cap triangles.
 double sphereAreaScale(const SegmentSphere& s, const ProgressiveMesh& mesh) {
   double area3d = 0, areaS = 0;
@@ -139,8 +158,8 @@ void embedProgressively(SegmentSphere& sphere, ProgressiveMesh& mesh, const Embe
   std::vector<int> ring;
   std::vector<std::array<Vec3, 2>> edges;
   int inserted = 0;
-  while (mesh.splitsLeft() > 0) {
-    const CollapseRecord r = mesh.splitLast();
+  // Places v1 of the split just made (see embed.h): 0 with the shape margin, 1 without, -1 not.
+  auto place = [&](const CollapseRecord& r) {
     const int v1 = r.from, v2 = r.to;
     // v1 takes over these triangles from v2: sample them as they were (v1's corner at v2).
     samples.clear();
@@ -151,28 +170,43 @@ void embedProgressively(SegmentSphere& sphere, ProgressiveMesh& mesh, const Embe
       for (int k = 0; k < 3; ++k) s[k] = sphere.sphere[tri[k] == v1 ? v2 : tri[k]];
       samples.push_back(s);
     }
-    if (options.areaScale == EmbedOptions::AreaScale::Sphere && (inserted % 32) == 0)
-      search.setAreaScale(sphereAreaScale(sphere, mesh));
     search.setVertex(v1);
     Vec3 x;
     double cost;
     if (search.best(samples, nullptr, x, cost)) {
       sphere.sphere[v1] = x;
-    } else {
-      // A kernel too thin for the grid: its deepest point, else next to v2 (see embed.h).
-      int placed = placeAtKernelCenter(sphere, mesh, v1, v2, search, samples, edges);
-      if (placed != 0) {
-        const Vec3 centre = sphere.sphere[v1];
-        const int next = placeNextTo(sphere, mesh, v1, v2, search);
-        if (next == 0 || placed < 0) placed = next;
-        else sphere.sphere[v1] = centre;  // the deepest point beats a placement without margin
-      }
-      sphere.figures.fallbackInsertions += placed == 1;
-      if (placed >= 0) relaxPair(sphere, mesh, search, v1, v2, samples, ring);
-      if (placed < 0)
-        throw InvariantError("no valid position for vertex " + std::to_string(v1) + " next to " + std::to_string(v2) +
-                             " on the sphere of segment " + std::to_string(sphere.segment));
+      return 0;
     }
+    // A kernel too thin for the grid: its deepest point, else next to v2 (see embed.h).
+    int placed = placeAtKernelCenter(sphere, mesh, v1, v2, search, samples, edges);
+    if (placed != 0) {
+      const Vec3 centre = sphere.sphere[v1];
+      const int next = placeNextTo(sphere, mesh, v1, v2, search);
+      if (next == 0 || placed < 0) placed = next;
+      else sphere.sphere[v1] = centre;  // the deepest point beats a placement without margin
+    }
+    sphere.figures.fallbackInsertions += placed == 1;
+    if (placed >= 0) relaxPair(sphere, mesh, search, v1, v2, samples, ring);
+    return placed;
+  };
+  while (mesh.splitsLeft() > 0) {
+    CollapseRecord r = mesh.splitLast();
+    if (options.areaScale == EmbedOptions::AreaScale::Sphere && (inserted % 32) == 0)
+      search.setAreaScale(sphereAreaScale(sphere, mesh));
+    int placed = place(r);
+    if (placed < 0) {
+      // No representable position: a neighbour of v2 a hair away from it (an earlier placement
+      // next to a vertex) leaves v1 only wedges thinner than rounding. The collapse is redone,
+      // v2 and its ring move to the middle of their kernels, and the split is tried again.
+      mesh.collapseAgain();
+      const bool moved = moveRingAside(sphere, mesh, r.to, ring, edges) > 0;
+      r = mesh.splitLast();
+      if (moved) placed = place(r);
+      sphere.figures.ringsMovedAside += moved && placed >= 0;
+    }
+    if (placed < 0)
+      throw InvariantError("no valid position for vertex " + std::to_string(r.from) + " next to " + std::to_string(r.to) +
+                           " on the sphere of segment " + std::to_string(sphere.segment));
     if (options.checkEveryStep) requireBijective(sphere, &mesh, "after an insertion");
     ++inserted;
     if (mesh.activeVertices() >= nextOptimize && mesh.splitsLeft() > 0) {

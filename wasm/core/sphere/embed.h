@@ -12,6 +12,10 @@
 // half-planes (their unit normals' sum does unless they are opposite: a wedge of angle 0 at
 // v2, where floating point cannot tell the sides apart). The better-shaped of the two wins;
 // placements without the margin are counted as fallbacks, and the pair is relaxed after them.
+// When even that finds no representable position (a neighbour of v2 a hair away from it leaves
+// only wedges thinner than rounding; seen when merging the built-in quadruped's spheres), the
+// collapse is redone, v2 and its ring move to the deepest points of their kernels where that
+// fattens their thinnest triangles, and the split is tried again (counted: ringsMovedAside).
 //
 // After the AMSE re-optimization of every level and at the end, the distortion relaxation
 // (distortion_relax.h) moves area to where the 3D surface has it.

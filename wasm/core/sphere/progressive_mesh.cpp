@@ -155,6 +155,27 @@ const CollapseRecord& ProgressiveMesh::splitLast() {
   return r;
 }
 
+const CollapseRecord& ProgressiveMesh::collapseAgain() {
+  SM_ASSERT(historyTop_ < static_cast<int>(history_.size()), "no undone collapse to redo");
+  const CollapseRecord& r = history_[historyTop_++];
+  for (int t : r.removed) {
+    active_[t] = 0;
+    --activeTriangles_;
+    for (int c : triangles_[t]) detach(c, t);
+  }
+  for (int i = r.changedBegin; i < r.changedEnd; ++i) {
+    const int t = changed_[i];
+    for (int& c : triangles_[t])
+      if (c == r.from) c = r.to;
+    detach(r.from, t);
+    attach(r.to, t);
+  }
+  SM_ASSERT(count_[r.from] == 0, "collapsed vertex keeps triangles");
+  alive_[r.from] = 0;
+  --activeVertices_;
+  return r;
+}
+
 std::vector<const char*> ProgressiveMesh::validate() const {
   std::vector<const char*> problems;
   int nt = 0, nv = 0;

@@ -73,6 +73,10 @@ class ProgressiveMesh {
   /// Returns its record. Precondition: splitsLeft() > 0.
   const CollapseRecord& splitLast();
   int splitsLeft() const { return historyTop_; }
+  /// Redoes the collapse that the last splitLast() undid (the mesh as it was before that split,
+  /// slot by slot), so that the split can be tried again after its neighbourhood has moved.
+  /// Precondition: a collapse has been undone (splitsLeft() < history().size()).
+  const CollapseRecord& collapseAgain();
 
   const std::vector<CollapseRecord>& history() const { return history_; }
   const std::vector<int>& changedSlots() const { return changed_; }

@@ -17,6 +17,7 @@ nlohmann::json sphereParameterizationToJson(const SphereParameterization& p, con
                        {"area_median_abs", f.areaMedianAbs},
                        {"angle_mean_abs", f.angleMeanAbs},
                        {"fallback_insertions", f.fallbackInsertions},
+                       {"rings_moved_aside", f.ringsMovedAside},
                        {"shield_twist_before", f.shieldTwistBefore},
                        {"shield_twist_after", f.shieldTwistAfter},
                        {"seconds", f.seconds}});
@@ -30,6 +31,7 @@ nlohmann::json sphereParameterizationToJson(const SphereParameterization& p, con
           {"area_median_abs", t.areaMedianAbs},
           {"angle_mean_abs", t.angleMeanAbs},
           {"fallback_insertions", t.fallbackInsertions},
+          {"rings_moved_aside", t.ringsMovedAside},
           {"shield_twist_before", t.shieldTwistBefore},
           {"shield_twist_after", t.shieldTwistAfter},
           {"chords_split", p.chordsSplit},

@@ -84,6 +84,7 @@ SphereFigures totalFigures(const std::vector<SegmentSphere>& spheres) {
     collect(sphere, s);
     f.inverted += sphere.figures.inverted;
     f.fallbackInsertions += sphere.figures.fallbackInsertions;
+    f.ringsMovedAside += sphere.figures.ringsMovedAside;
     f.shieldTwistBefore = std::max(f.shieldTwistBefore, sphere.figures.shieldTwistBefore);
     f.shieldTwistAfter = std::max(f.shieldTwistAfter, sphere.figures.shieldTwistAfter);
     f.seconds += sphere.figures.seconds;

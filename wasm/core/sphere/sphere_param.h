@@ -32,6 +32,7 @@ struct SphereFigures {
   double angleMeanAbs = 0;   // mean |Eq. 7.1| over own triangles' corners
   int ownTriangles = 0;
   int fallbackInsertions = 0;  // insertions whose kernel held no valid sample (see embed.h)
+  int ringsMovedAside = 0;     // insertions placed only after their neighbourhood moved (see embed.h)
   double shieldTwistBefore = 0;  // rad: the largest |twist| of a shield after the embedding (shield_untwist.h)
   double shieldTwistAfter = 0;   // … and after untwisting (0 where nothing was turned)
   double seconds = 0;

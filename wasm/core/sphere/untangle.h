@@ -7,7 +7,9 @@
 // held by the caller do not move.
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "sphere/sphere_param.h"
@@ -18,6 +20,12 @@ namespace sm {
 /// the exact predicate, coverage 1). `held[v]` (size V, or empty: none) keeps vertex v where it
 /// is. Cost: O(F) per round (rounds >= 1).
 bool untangle(SegmentSphere& sphere, const std::vector<uint8_t>& held, int rounds = 4);
+
+/// Moves vertex v to the deepest point of its kernel (kernel_center.h, within half a radian) if
+/// that leaves every triangle of `around` (v's triangles, each with v as a corner)
+/// counter-clockwise and the thinnest of them fatter. `edges` is scratch. Returns whether v moved.
+bool fattenVertex(SegmentSphere& sphere, int v, std::span<const std::array<int, 3>> around,
+                  std::vector<std::array<Vec3, 2>>& edges);
 
 /// On a bijective sphere: every corner of a triangle with triangleThinness <= thinness that is not held goes to the deepest point of its kernel when that leaves its ring
 /// counter-clockwise and its thinnest triangle fatter. Returns the vertices moved. Cost: O(F).
