@@ -24,6 +24,9 @@ const NAME = 'main';
 const SIDES = ['A', 'B'];
 const $ = (selector) => document.querySelector(selector);
 
+// Each side's panel, from the one template of index.html.
+for (const side of SIDES) $(`#side-${side}`).append($('#side-panel').content.cloneNode(true));
+
 const errors = new ErrorArea($('#errors'));
 const report = (err) => errors.show(err instanceof Error ? err.message : String(err));
 /** Shows a list of problems, collapsing long ones. */
