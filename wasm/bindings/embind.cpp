@@ -223,7 +223,7 @@ class Core {
   /// previous result; a refused pairing answers as checkPairs does, with "pair". Progress: stages "merge A", "merge B", "align". Cost: that of the CLI.
   std::string align(const std::string& pairingJson, const std::string& optionsJson, const emscripten::val& progress) {
     return guarded([&] {
-      const sm::AlignOptions options = alignOptionsFromJson(optionsJson);
+      const sm::AlignOptions options = alignOptionsFrom(optionsObject(optionsJson, "align options"));
       if (std::optional<std::string> refusal = alignSlots(pairingJson, options, progress)) return *refusal;
       json out = sm::alignmentToJson(*alignment_, options, a_.character->skeleton, b_.character->skeleton);
       return json{{"ok", true}, {"align", out}}.dump();
@@ -238,9 +238,10 @@ class Core {
   std::string morph(const std::string& pairingJson, const std::string& optionsJson, const emscripten::val& progress) {
     return guarded([&] {
       const auto started = std::chrono::steady_clock::now();
-      const sm::AlignOptions options = alignOptionsFromJson(optionsJson);
+      const json given = optionsObject(optionsJson, "morph options");
+      const sm::AlignOptions options = alignOptionsFrom(given);
       sm::MorphOptions morphOptions;
-      morphOptions.simplify = booleanOption(optionsJson, "simplify", true);
+      morphOptions.simplify = booleanOption(given, "simplify", true);
       morphGlb_.clear();
       if (std::optional<std::string> refusal = alignSlots(pairingJson, options, progress)) return *refusal;
       const sm::Character &a = *a_.character, &b = *b_.character;
@@ -324,12 +325,17 @@ class Core {
                                     progressOf(progress));
     return std::nullopt;
   }
-  /// Option `key` of the options object `text`: a boolean, `fallback` when absent.
-  static bool booleanOption(const std::string& text, const char* key, bool fallback) {
+  /// The options object of a call (`text`; empty: {}), or InputError naming `what`.
+  static json optionsObject(const std::string& text, const char* what) {
     json j = json::parse(text.empty() ? "{}" : text, nullptr, false);
-    if (j.is_discarded() || !j.is_object() || !j.contains(key)) return fallback;
-    if (!j[key].is_boolean()) throw sm::InputError(std::string("option ") + key + " must be true or false");
-    return j[key].get<bool>();
+    if (j.is_discarded() || !j.is_object()) throw sm::InputError(std::string(what) + " are not a JSON object");
+    return j;
+  }
+  /// Option `key` of `options`: a boolean, `fallback` when absent; `what` names it in the error.
+  static bool booleanOption(const json& options, const char* key, bool fallback, const char* what = "option") {
+    if (!options.contains(key)) return fallback;
+    if (!options[key].is_boolean()) throw sm::InputError(std::string(what) + " " + key + " must be true or false");
+    return options[key].get<bool>();
   }
   /// Keeps `p` (a parameterization of `c`) as the slot's and answers {"ok": true, "param": ...}.
   static std::string keepParam(Slot& target, const sm::Character& c, sm::SphereParameterization p) {
@@ -337,20 +343,16 @@ class Core {
     target.param = std::move(p);
     return json{{"ok", true}, {"param", j}}.dump();
   }
-  /// AlignOptions from {"alpha", "beta", "piecewise"} (each optional), validated.
-  static sm::AlignOptions alignOptionsFromJson(const std::string& text) {
-    json j = json::parse(text.empty() ? "{}" : text, nullptr, false);
-    if (j.is_discarded() || !j.is_object()) throw sm::InputError("align options are not a JSON object");
+  /// AlignOptions from {"alpha", "beta", "piecewise"} (each optional; other keys are left to the
+  /// caller), validated.
+  static sm::AlignOptions alignOptionsFrom(const json& j) {
     sm::AlignOptions options;
     for (auto [key, target] : {std::pair{"alpha", &options.boneAxis.alpha}, std::pair{"beta", &options.boneAxis.beta}}) {
       if (!j.contains(key)) continue;
       if (!j[key].is_number()) throw sm::InputError(std::string("align option ") + key + " must be a number");
       *target = j[key].get<double>();
     }
-    if (j.contains("piecewise")) {
-      if (!j["piecewise"].is_boolean()) throw sm::InputError("align option piecewise must be true or false");
-      options.piecewise = j["piecewise"].get<bool>();
-    }
+    options.piecewise = booleanOption(j, "piecewise", false, "align option");
     options.validate();
     return options;
   }
