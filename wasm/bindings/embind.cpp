@@ -352,7 +352,7 @@ class Core {
       if (!j[key].is_number()) throw sm::InputError(std::string("align option ") + key + " must be a number");
       *target = j[key].get<double>();
     }
-    options.piecewise = booleanOption(j, "piecewise", false, "align option");
+    options.piecewise = booleanOption(j, "piecewise", options.piecewise, "align option");
     options.validate();
     return options;
   }
