@@ -348,6 +348,43 @@ TEST(ExactAlignment, PreventsTheFoldsOfTheFieldOnAWavyLoop) {
   }
 }
 
+// Two boundary vertices a hair apart (as the shield layout can leave two loops): the field of
+// their moves, fitted as it is, is singular; the free vertices follow it with the two taken as one
+// centre, and the boundary still ends exactly at its targets.
+TEST(ExactAlignment, FollowsBoundaryVerticesAHairApart) {
+  for (const double hair : {2e-9, 1e-8}) {
+    SCOPED_TRACE(hair);
+    sm::SegmentSphere s = fineSphere(7, 0.3);
+    // A free neighbour of the loop's first vertex, moved along their edge to `hair` from it.
+    const int loopVertex = s.parentLoop[0];
+    int free = -1;
+    for (const auto& t : s.triangles)
+      for (int k = 0; k < 3 && free < 0; ++k)
+        if (t[k] == loopVertex && std::find(s.parentLoop.begin(), s.parentLoop.end(), t[(k + 1) % 3]) == s.parentLoop.end())
+          free = t[(k + 1) % 3];
+    ASSERT_GE(free, 0);
+    const sm::Vec3 l = s.sphere[loopVertex];
+    s.sphere[free] = sm::slerp(l, s.sphere[free], hair / sm::arcLength(l, s.sphere[free]));
+    ASSERT_TRUE(sm::isBijective(s));
+    std::vector<int> boundary = s.parentLoop;
+    boundary.push_back(free);
+    const Eigen::AngleAxisd turn(0.05, Z);
+    const sm::Vec3 shift = sm::Vec3(0.3, -0.2, 0.1).normalized() * 0.02;  // not a rigid turn
+    std::vector<sm::Vec3> centres, moves, targets;
+    for (int v : boundary) {
+      targets.push_back((turn * s.sphere[v] + (v == free || v == loopVertex ? shift : sm::Vec3::Zero())).normalized());
+      centres.push_back(s.sphere[v]);
+      moves.push_back(sm::tangentStepTo(s.sphere[v], targets.back()));
+    }
+    ASSERT_FALSE(sm::RbfDisplacement(centres, moves).fitted());  // what the merging is for
+    const sm::ExactAlignmentStats st = sm::alignExactly(s, boundary, targets, "a hair apart");
+    expectClosedAndBijective(s);
+    for (std::size_t k = 0; k < targets.size(); ++k) EXPECT_LT((s.sphere[boundary[k]] - targets[k]).norm(), 1e-15);
+    EXPECT_GT(st.rbfMaxDisplacement, 0.0);  // the free vertices followed
+    EXPECT_EQ(st.inverted, 0);
+  }
+}
+
 TEST(ExactAlignment, RefusesTargetsNoEmbeddingCanReach) {
   // The loop mirrored (y → −y) runs the other way round: every embedding with it inverts.
   sm::SegmentSphere s = fineSphere(3, 0.4);

@@ -22,6 +22,31 @@ bool counterClockwise(const SegmentSphere& s, const std::array<int, 3>& t) {
   return orientSphere(s.sphere[t[0]], s.sphere[t[1]], s.sphere[t[2]]) > 0;
 }
 
+// The field of the boundary's moves. Only the free vertices follow it (the boundary is put where
+// it goes), so it needs to be smooth, not to reproduce every move: where boundary vertices a hair
+// apart (a merged sphere's needle, or two loops that the shield layout made touch) leave the
+// saddle system numerically singular, those closer than `mergeArc` become one centre with their
+// moves averaged, and where it is still singular the merging reaches 10 times as far, up to
+// 1e-3 rad. Cost: O(B²) on top of the fit's O(B³) where it merges.
+RbfDisplacement boundaryField(std::span<const Vec3> centres, std::span<const Vec3> moves, double mergeArc,
+                              const RbfOptions& options) {
+  RbfDisplacement field(centres, moves, options);
+  std::vector<Vec3> kept, summed;
+  std::vector<int> count;
+  for (; !field.fitted() && mergeArc <= 1e-3; mergeArc *= 10) {
+    kept.clear(), summed.clear(), count.clear();
+    for (std::size_t k = 0; k < centres.size(); ++k) {
+      std::size_t j = 0;
+      while (j < kept.size() && !(arcLength(kept[j], centres[k]) <= mergeArc)) ++j;
+      if (j == kept.size()) kept.push_back(centres[k]), summed.push_back(Vec3::Zero()), count.push_back(0);
+      summed[j] += moves[k], ++count[j];
+    }
+    for (std::size_t j = 0; j < kept.size(); ++j) summed[j] /= count[j];
+    field = RbfDisplacement(kept, summed, options);
+  }
+  return field;
+}
+
 }  // namespace
 
 void ExactAlignmentOptions::validate() const {
@@ -29,6 +54,7 @@ void ExactAlignmentOptions::validate() const {
   if (!(localStep > 0 && localStep < 1)) throw InputError("exact alignment option out of range: localStep must be in (0, 1)");
   if (!(localReach > 0 && localReach <= 1)) throw InputError("exact alignment option out of range: localReach must be in (0, 1]");
   if (maxSteps < 1) throw InputError("exact alignment option out of range: maxSteps must be >= 1");
+  if (!(mergeCentres > 0)) throw InputError("exact alignment option out of range: mergeCentres must be > 0");
   if (!(refineArc >= 0)) throw InputError("exact alignment option out of range: refineArc must be >= 0");
   if (maxRefinements < 0) throw InputError("exact alignment option out of range: maxRefinements must be >= 0");
   if (untangleSteps < 1) throw InputError("exact alignment option out of range: untangleSteps must be >= 1");
@@ -82,7 +108,7 @@ ExactAlignmentStats alignExactly(SegmentSphere& sphere, std::span<const int> bou
       centres[k] = from[boundary[k]];
       moves[k] = tangentStepTo(centres[k], to[k]);
     }
-    RbfDisplacement field(centres, moves, options.rbf);
+    RbfDisplacement field = boundaryField(centres, moves, options.mergeCentres, options.rbf);
     out.resize(V);
     for (int v = 0; v < V; ++v)
       if (!isBoundary[v]) out[v] = field.displace(from[v]);

@@ -43,6 +43,10 @@ namespace sm {
 
 struct ExactAlignmentOptions {
   RbfOptions rbf;
+  /// Where the free vertices' field is singular, boundary vertices closer than this (rad, > 0)
+  /// become one of its centres, their moves averaged (then 10 times as far, up to 1e-3 rad, while
+  /// it is still singular): near-coincident centres leave the RBF system singular.
+  double mergeCentres = 1e-7;
   DistortionRelaxOptions relax{.maxSweeps = 8, .tolerance = 0};  // after each accepted step of the fold prevention
   /// In (0, 1): a field step below this share of the path gives way to a round of boundary
   /// vertices advancing one by one, each by up to localReach (in (0, 1]).
