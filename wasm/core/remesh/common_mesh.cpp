@@ -32,14 +32,36 @@ Vec3 planarBarycentric(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& 
 
 namespace {
 
+// The edge that local triangles t1 and t2 of `s` share, as its two vertices; {−1, −1} if none.
+std::array<int, 2> sharedEdge(const SegmentSphere& s, int t1, int t2) {
+  std::array<int, 2> out{-1, -1};
+  int n = 0;
+  for (int u : s.triangles[t1])
+    if (std::find(s.triangles[t2].begin(), s.triangles[t2].end(), u) != s.triangles[t2].end() && n < 2) out[n++] = u;
+  return n == 2 ? out : std::array<int, 2>{-1, -1};
+}
+
 // Where overlay point x, in local triangle `triangle` of one side's aligned sphere, lies on that
-// character: its bind position (that of the sphere's own vertex `vertex` when it is one, else by
-// the central-projection weights) and its place in the parameterization mesh's source triangle.
-std::pair<Vec3, SurfacePoint> onSide(const SegmentSphere& s, int triangle, int vertex, const Vec3& x, const Mesh& mesh) {
+// character: its bind position (that of the sphere's own vertex `vertex` when it is one; on
+// `edge` when the overlay puts x on that edge of the side's mesh; else by the central-projection
+// weights) and its place in the parameterization mesh's source triangle. A point that the overlay
+// snapped onto an edge lies up to its `snap` off it, and the two triangles' weights would put it
+// at two points of the character, up to `snap` times the local 3D scale apart (6e-9 of the
+// diagonal on biped↔quadruped by roots and heads); on the edge, both corners agree.
+std::pair<Vec3, SurfacePoint> onSide(const SegmentSphere& s, int triangle, int vertex, std::array<int, 2> edge,
+                                     const Vec3& x, const Mesh& mesh) {
   const auto& t = s.triangles[triangle];
   Vec3 p;
   if (vertex >= 0) {
     p = s.position[vertex];
+  } else if (edge[0] >= 0) {
+    // x's central projection onto the chord of the edge (the limit of sphereBarycentric there).
+    const Vec3 &u = s.sphere[edge[0]], &w = s.sphere[edge[1]];
+    const double uu = u.dot(u), uw = u.dot(w), ww = w.dot(w), xu = x.dot(u), xw = x.dot(w), det = uu * ww - uw * uw;
+    double alpha = det > 0 ? std::max(0.0, (xu * ww - xw * uw) / det) : 0.5;
+    double beta = det > 0 ? std::max(0.0, (xw * uu - xu * uw) / det) : 0.5;
+    if (!(alpha + beta > 0)) alpha = beta = 0.5;
+    p = (alpha * s.position[edge[0]] + beta * s.position[edge[1]]) / (alpha + beta);
   } else {
     const Vec3 w = sphereBarycentric(x, s.sphere[t[0]], s.sphere[t[1]], s.sphere[t[2]]);
     p = w[0] * s.position[t[0]] + w[1] * s.position[t[1]] + w[2] * s.position[t[2]];
@@ -141,7 +163,24 @@ CommonMesh buildCommonMesh(const Alignment& al, const SphereParameterization& pa
     out.crossings += ov.crossings;
     out.flips += ov.flips;
 
-    std::vector<int> common(ov.positions.size(), -1);
+    // Per overlay vertex and side, the first two distinct triangles of that side whose overlay
+    // pieces it is a corner of: a vertex that is not one of the side's own but lies in two of its
+    // triangles is on their shared edge.
+    const std::size_t N = ov.positions.size();
+    std::vector<std::array<int, 2>> inA(N, {-1, -1}), inB(N, {-1, -1});
+    auto note = [](std::array<int, 2>& in, int t) {
+      if (in[0] < 0) in[0] = t;
+      else if (in[0] != t && in[1] < 0) in[1] = t;
+    };
+    for (std::size_t f = 0; f < ov.triangles.size(); ++f)
+      for (int v : ov.triangles[f]) {
+        note(inA[v], ov.triangleA[f]);
+        if (ov.triangleB[f] >= 0) note(inB[v], ov.triangleB[f]);
+      }
+    auto edgeOf = [](const SegmentSphere& s, int vertex, const std::array<int, 2>& in) {
+      return vertex < 0 && in[1] >= 0 ? sharedEdge(s, in[0], in[1]) : std::array<int, 2>{-1, -1};
+    };
+    std::vector<int> common(N, -1);
     for (std::size_t f = 0; f < ov.triangles.size(); ++f) {
       const int ta = ov.triangleA[f], tb = ov.triangleB[f];
       const bool own = A.triangleRole[ta] == SegmentSphere::TriangleRole::Own;
@@ -151,8 +190,8 @@ CommonMesh buildCommonMesh(const Alignment& al, const SphereParameterization& pa
       std::array<int, 3> tri;
       for (int k = 0; k < 3; ++k) {
         const int v = ov.triangles[f][k];
-        const auto [onA, atA] = onSide(A, ta, ov.vertexA[v], ov.positions[v], pa.mesh);
-        const auto [onB, atB] = onSide(B, tb, ov.vertexB[v], ov.positions[v], pb.mesh);
+        const auto [onA, atA] = onSide(A, ta, ov.vertexA[v], edgeOf(A, ov.vertexA[v], inA[v]), ov.positions[v], pa.mesh);
+        const auto [onB, atB] = onSide(B, tb, ov.vertexB[v], edgeOf(B, ov.vertexB[v], inB[v]), ov.positions[v], pb.mesh);
         out.cornerA.push_back(atA);
         out.cornerB.push_back(atB);
         if (common[v] < 0) {
