@@ -499,9 +499,11 @@ TEST(ShieldLayout, ShrinksAndDragsTheShieldsOfARootSphereBijectively) {
   const std::vector<double> before = radii();
   const sm::ShieldLayoutStats st = sm::layOutShields(root, directions, options);
   const std::vector<double> after = radii();
-  // The shrink is best effort (a step that would fold is not taken); on this sphere it pulls the
-  // biggest shield in (measured 1.67 → 1.56 rad).
-  EXPECT_LT(after[0], before[0]);
+  // The shrink is best effort (a step that would fold is not taken), and in the drag the loops
+  // are free again; on this sphere every shield still ends smaller (measured: the biggest
+  // 1.67 → 0.97 rad, 1.56 when the shrink's own relaxation left the loops free).
+  for (std::size_t k = 0; k < after.size(); ++k) EXPECT_LT(after[k], before[k]) << "shield " << k;
+  EXPECT_LT(after[0], 1.2);
   expectClosedAndBijective(root);
   EXPECT_GT(st.before, 0.1);
   EXPECT_LT(st.after, options.tolerance);

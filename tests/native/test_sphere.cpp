@@ -146,9 +146,44 @@ TEST(SphereRelax, EnergyOnHandValues) {
   EXPECT_EQ(sm::relaxEnergy(rest, 1.0, 2.0, {X, Y, (X + Y).normalized()}), INFINITY);
 }
 
+// The global solver's model of one triangle: its gradient and Hessian in R⁹ agree with central
+// differences of relaxEnergy (a skewed rest triangle, a spherical one far from it in shape and
+// area, so that both terms of E and all their cross terms count).
+TEST(SphereRelax, TriangleHessianMatchesFiniteDifferences) {
+  const std::array<sm::Vec2, 3> rest = {sm::Vec2(0, 0), sm::Vec2(1.3, 0.1), sm::Vec2(0.2, 0.8)};
+  const std::array<sm::Vec3, 3> x = {sm::Vec3(0.1, 0.05, 1).normalized(), sm::Vec3(0.4, -0.1, 1).normalized(),
+                                     sm::Vec3(0.15, 0.3, 1).normalized()};
+  const double s = 0.3, lambda = 2;
+  double e = 0;
+  Eigen::Matrix<double, 9, 1> g;
+  Eigen::Matrix<double, 9, 9> H;
+  ASSERT_TRUE(sm::relaxEnergyHessian(rest, s, lambda, x, e, g, H));
+  EXPECT_NEAR(e, sm::relaxEnergy(rest, s, lambda, x), 1e-12 * e);
+  auto at = [&](int i, double h) {
+    std::array<sm::Vec3, 3> y = x;
+    y[i / 3][i % 3] += h;
+    return y;
+  };
+  const double h = 1e-6;
+  for (int i = 0; i < 9; ++i) {
+    const double fd = (sm::relaxEnergy(rest, s, lambda, at(i, h)) - sm::relaxEnergy(rest, s, lambda, at(i, -h))) / (2 * h);
+    EXPECT_NEAR(g[i], fd, 1e-6 * g.norm()) << i;
+    double e2 = 0;
+    Eigen::Matrix<double, 9, 1> gp, gm;
+    Eigen::Matrix<double, 9, 9> unused;
+    ASSERT_TRUE(sm::relaxEnergyHessian(rest, s, lambda, at(i, h), e2, gp, unused));
+    ASSERT_TRUE(sm::relaxEnergyHessian(rest, s, lambda, at(i, -h), e2, gm, unused));
+    for (int j = 0; j < 9; ++j) EXPECT_NEAR(H(j, i), (gp[j] - gm[j]) / (2 * h), 1e-5 * H.norm()) << j << "," << i;
+  }
+  EXPECT_LT((H - H.transpose()).norm(), 1e-9 * H.norm());
+}
+
 // The relaxation takes a distorted embedding of a regular octahedron back to the regular one
-// (up to a rotation: adjacent vertices a quarter turn apart), never leaving the kernel.
-TEST(SphereRelax, RestoresAPerturbedOctahedron) {
+// (up to a rotation: adjacent vertices a quarter turn apart), never leaving the kernel; vertex by
+// vertex and globally (where a rotation of the whole sphere costs nothing: a singular Hessian).
+class SphereRelaxSolver : public testing::TestWithParam<sm::DistortionRelaxOptions::Solver> {};
+
+TEST_P(SphereRelaxSolver, RestoresAPerturbedOctahedron) {
   const std::vector<std::array<int, 3>> tris = {{0, 1, 2}, {0, 2, 3}, {0, 3, 4}, {0, 4, 1},
                                                 {5, 2, 1}, {5, 3, 2}, {5, 4, 3}, {5, 1, 4}};
   sm::SegmentSphere s;
@@ -161,16 +196,27 @@ TEST(SphereRelax, RestoresAPerturbedOctahedron) {
   sm::ProgressiveMesh mesh(6, tris);
   ASSERT_EQ(sm::countInverted(s), 0);
   sm::DistortionRelaxOptions o;
+  o.solver = GetParam();
   o.maxSweeps = 500;
   o.tolerance = 0;
   o.settled = 0;
-  int checks = 0;
-  sm::relaxDistortion(s, mesh, o, [&] { checks += sm::countInverted(s) == 0; });
+  int checks = 0, calls = 0;
+  const int sweeps = sm::relaxDistortion(s, mesh, o, [&] { ++calls, checks += sm::countInverted(s) == 0; });
   EXPECT_GT(checks, 0);
+  EXPECT_EQ(checks, calls);
+  EXPECT_GT(sweeps, 0);
   EXPECT_EQ(sm::countInverted(s), 0);
   for (const auto& t : tris)
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(sm::arcLength(s.sphere[t[k]], s.sphere[t[(k + 1) % 3]]), kPi / 2, 1e-4);
 }
+
+INSTANTIATE_TEST_SUITE_P(SphereRelax, SphereRelaxSolver,
+                         testing::Values(sm::DistortionRelaxOptions::Solver::VertexNewton,
+                                         sm::DistortionRelaxOptions::Solver::GlobalNewton),
+                         [](const auto& info) {
+                           return info.param == sm::DistortionRelaxOptions::Solver::VertexNewton ? "VertexNewton"
+                                                                                                   : "GlobalNewton";
+                         });
 
 // Eq. of Garanzha et al. on one triangle: at rest ‖J‖² = 2 and D = 1, so (2 + 2λ) / χ(1, ε);
 // the same for the triangle turned rigidly on the sphere; a mirrored triangle (folded) is finite
@@ -379,7 +425,14 @@ TEST(SphereSingle, BaselineIsBijectiveAndTheHierarchyBeatsIt) {
   EXPECT_NEAR(sm::coverage(single.spheres[0]), 1.0, 1e-9);
   EXPECT_EQ(single.totals.ownTriangles, c.mesh.triangleCount());
   const sm::SphereParameterization hier = sm::parameterizeHierarchical(c, sm::segmentCharacter(c), options);
-  EXPECT_GT(hier.totals.areaWithin2, single.totals.areaWithin2);
+  // Issue 4, item 5: higher within 2 than the baseline — or both at the figure's ceiling, 1 (the
+  // fox's baseline reaches it under the global relaxation), where the hierarchy must still win on
+  // the figures that are not saturated.
+  if (single.totals.areaWithin2 < 1) EXPECT_GT(hier.totals.areaWithin2, single.totals.areaWithin2);
+  else EXPECT_EQ(hier.totals.areaWithin2, 1.0);
+  EXPECT_GT(hier.totals.areaWithin1, single.totals.areaWithin1);
+  EXPECT_LT(hier.totals.areaMedianAbs, single.totals.areaMedianAbs);
+  EXPECT_LT(hier.totals.angleMeanAbs, single.totals.angleMeanAbs);
 }
 
 // Stage 2 leaves child loops turned about their shields at random (shield_untwist.h); on the
@@ -388,10 +441,15 @@ TEST(SphereSingle, BaselineIsBijectiveAndTheHierarchyBeatsIt) {
 TEST(SphereUntwist, TurnsTheBipedsLimbLoopsBackAndImprovesItsSpheres) {
   const sm::Character c = sm::builtinCharacter("biped").make();
   const sm::Segmentation seg = sm::segmentCharacter(c);
-  sm::SphereParamOptions off;
+  // The fixture: the biped embedded with the vertex-by-vertex relaxation, which leaves its limb
+  // loops turned the most (the global one leaves 5 over 0.5 rad and no winding past π) and so
+  // gives the untwisting its hardest cases, the winding one below among them.
+  sm::SphereParamOptions on;
+  on.embed.relax.solver = sm::DistortionRelaxOptions::Solver::VertexNewton;
+  sm::SphereParamOptions off = on;
   off.untwist.enabled = false;
   const sm::SphereParameterization before = sm::parameterizeHierarchical(c, seg, off);
-  const sm::SphereParameterization after = sm::parameterizeHierarchical(c, seg);
+  const sm::SphereParameterization after = sm::parameterizeHierarchical(c, seg, on);
   ASSERT_EQ(before.spheres.size(), after.spheres.size());
 
   // The twist is the loop's turn on the sphere: turning the whole sphere about a shield's centre

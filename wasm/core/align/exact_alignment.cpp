@@ -55,6 +55,7 @@ void ExactAlignmentOptions::validate() const {
   if (!(localReach > 0 && localReach <= 1)) throw InputError("exact alignment option out of range: localReach must be in (0, 1]");
   if (maxSteps < 1) throw InputError("exact alignment option out of range: maxSteps must be >= 1");
   if (!(mergeCentres > 0)) throw InputError("exact alignment option out of range: mergeCentres must be > 0");
+  if (!(fattenBelow >= 0)) throw InputError("exact alignment option out of range: fattenBelow must be >= 0");
   if (!(refineArc >= 0)) throw InputError("exact alignment option out of range: refineArc must be >= 0");
   if (maxRefinements < 0) throw InputError("exact alignment option out of range: maxRefinements must be >= 0");
   if (untangleSteps < 1) throw InputError("exact alignment option out of range: untangleSteps must be >= 1");
@@ -205,6 +206,11 @@ ExactAlignmentStats alignExactly(SegmentSphere& sphere, std::span<const int> bou
   DistortionRelaxOptions prepare = options.relax;
   prepare.maxSweeps = std::max(prepare.maxSweeps, 50);
   relaxDistortion(sphere, mesh, prepare);
+  // A free vertex left flat on an edge between two boundary vertices (as a merge's replay left
+  // them on the built-in quadruped's Spine1 sphere before merged spheres were relaxed as a whole)
+  // blocks every boundary vertex of that triangle: the relaxation does not lift it, its kernel's
+  // centre does.
+  fattenNeedles(sphere, isBoundary, options.fattenBelow);
   const std::vector<Vec3> relaxed = sphere.sphere;
   // Each boundary vertex's share of its path so far: the field moves them together; where it
   // cannot, they advance one by one, each as far as its own ring stays counter-clockwise (a move

@@ -14,6 +14,8 @@
 //     their edges to it are split and it is untangled again;
 //  3. if that fails, the flow that keeps the sphere bijective at every step, along the paths
 //     (great arcs, or the caller's family of loops):
+//  - first, the free vertices are relaxed with the boundary where it is, and the free corners of
+//    the thinnest triangles go to their kernels' centres where that fattens them;
 //  - a step fits the field anew to that step's boundary moves from where the boundary is and
 //    moves the free vertices by it; the free corners of any triangle that still folds go to the
 //    deepest point of their kernels; the step is halved until every triangle is strictly
@@ -57,6 +59,9 @@ struct ExactAlignmentOptions {
   double refineArc = 0.2;
   int maxRefinements = 8;
   int maxSteps = 600;     // >= 1: tried steps (accepted or halved) before giving up
+  /// Before the flow, the free corners of triangles thinner than this (triangleThinness,
+  /// sphere_check.h) go to their kernels' centres where that fattens them (untangle.h), >= 0.
+  double fattenBelow = 1e-4;
   /// Before the flow: the field's map with its folds untangled (winslow_untangle.h), the boundary
   /// held at its targets; far targets are reached by untangleSteps fields along the paths.
   bool untangle = true;

@@ -250,7 +250,7 @@ Alignment mergeBoth(const SphereParameterization& pa, const SphereParameterizati
     report(progress, "merge " + sideName(side), 0);
     std::vector<MergedSphere> merged;
     try {
-      merged = mergeSpheres(p, isMajor, options.merge);
+      merged = mergeSpheres(p, isMajor, options.merge, options.mergedRelax);
     } catch (const InvariantError& e) {
       throw InvariantError("merging " + sideName(side) + "'s spheres: " + e.what());
     }

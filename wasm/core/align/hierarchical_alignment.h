@@ -73,7 +73,8 @@ struct AlignOptions {
   BoneAxisOptions boneAxis{.window = std::numbers::pi / 4};
   RootRotationOptions rootRotation;
   bool piecewise = false;    // the piece-wise baseline instead of Alg. 6
-  EmbedOptions merge;        // the progressive embedding that merges spheres (stage 3)
+  EmbedOptions merge = mergeEmbedOptions();  // the progressive embedding that merges spheres (stage 3)
+  DistortionRelaxOptions mergedRelax = mergedSphereRelax();  // each merged sphere as a whole afterwards
   BoundaryMergeOptions boundary;
   ExactAlignmentOptions exact;
   /// Edges longer than this (rad) are split before the exact alignment (edge_refinement.h); 0: off.

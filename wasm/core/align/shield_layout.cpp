@@ -116,8 +116,13 @@ ShieldLayoutStats layOutShields(SegmentSphere& s, std::span<const Vec3> targets,
   // checked bijective and followed by a few relaxation sweeps, until no loop vertex is beyond
   // shrinkRadius or a step cannot be taken. (A radial map of a whole zone about the copy, which
   // carries the surroundings along, was tried: horse↔deer's root then could not be aligned.)
+  // The relaxation holds the loops shrunk so far: free, they spread out again to ease their
+  // neighbours (the built-in quadruped's root: its biggest shield ended the layout at 1.56 rad
+  // from 1.67 with the loops free, at 0.97 with them held).
+  std::vector<Role> shrinking = s.vertexRole;
   for (int k = 0; k < S && options.shrinkRadius > 0; ++k) {
     const SegmentSphere::Shield& shield = s.shields[k];
+    for (int v : shield.loop) shrinking[v] = Role::ParentBoundary;
     for (int round = 0; round < 40; ++round) {
       centreRepresentative(s, shield);
       const Vec3 c = s.sphere[shield.representative];
@@ -140,7 +145,9 @@ ShieldLayoutStats layOutShields(SegmentSphere& s, std::span<const Vec3> targets,
         if (!ok) s.sphere = saved;
       }
       if (!ok) break;
-      relaxDistortion(s, mesh, options.relax);  // the loops free: they stay small at relax.shieldArea
+      std::swap(s.vertexRole, shrinking);
+      relaxDistortion(s, mesh, options.relax);
+      std::swap(s.vertexRole, shrinking);
     }
   }
   // The drag's relaxations hold the representative copies (the loops are free to make room).

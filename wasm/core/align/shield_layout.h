@@ -42,7 +42,8 @@ struct ShieldLayoutOptions {
   int maxRounds = 400;          // >= 0 (0: off)
   int halvings = 8;             // per step, >= 0
   /// Before the drag, every shield's loop is pulled radially towards its representative copy to
-  /// within this arc (0: off), the relaxation then keeping the shields small (relax.shieldArea).
+  /// within this arc (0: off), the relaxation between steps holding the loops shrunk so far; in
+  /// the drag the loops are free, and relax.shieldArea keeps them small.
   double shrinkRadius = 0.2;
   DistortionRelaxOptions relax{.maxSweeps = 3, .settled = 0, .shieldArea = 0.05};
   /// Throws InputError naming the first option out of range.

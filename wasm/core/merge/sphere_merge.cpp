@@ -5,6 +5,7 @@
 #include <unordered_map>
 
 #include "common/error.h"
+#include "sphere/distortion_relax.h"
 #include "sphere/progressive_mesh.h"
 #include "sphere/sphere_check.h"
 #include "sphere/sphere_metrics.h"
@@ -109,8 +110,21 @@ void mergeChild(MergedSphere& m, const SegmentSphere& child, int c, const EmbedO
 
 }  // namespace
 
+EmbedOptions mergeEmbedOptions() {
+  EmbedOptions e;
+  e.relax.solver = DistortionRelaxOptions::Solver::VertexNewton;
+  return e;
+}
+
+DistortionRelaxOptions mergedSphereRelax() {
+  DistortionRelaxOptions r = EmbedOptions{}.relax;
+  r.solver = DistortionRelaxOptions::Solver::GlobalNewton;
+  r.maxSweeps = EmbedOptions{}.finalRelaxSweeps;
+  return r;
+}
+
 std::vector<MergedSphere> mergeSpheres(const SphereParameterization& p, const std::vector<uint8_t>& major,
-                                       const EmbedOptions& options) {
+                                       const EmbedOptions& options, const DistortionRelaxOptions& mergedRelax) {
   const int S = static_cast<int>(p.spheres.size());
   if (static_cast<int>(major.size()) != S) throw InputError("sphere merging: one major flag per segment is needed");
   std::vector<MergedSphere> out;
@@ -133,6 +147,10 @@ std::vector<MergedSphere> mergeSpheres(const SphereParameterization& p, const st
           again = true;
           break;
         }
+    }
+    if (!m.mergedSegments.empty() && mergedRelax.maxSweeps > 0) {
+      relaxDistortion(m.sphere, ProgressiveMesh(static_cast<int>(m.sphere.sphere.size()), m.sphere.triangles), mergedRelax);
+      requireBijective(m.sphere, nullptr, "after relaxing the merged sphere of segment " + std::to_string(s));
     }
     m.sphere.figures = SphereFigures{};
     measureSphere(m.sphere);

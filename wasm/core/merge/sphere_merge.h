@@ -32,10 +32,25 @@ struct MergedSphere {
   int inverted = 0;                  // after merging (0: checked)
 };
 
+/// The merge's embedding: stage 2's, but relaxing vertex by vertex. With stage 2's global solver
+/// the built-in quadruped's head shield, replayed inside its merged neck, was squeezed to loop
+/// edges of 4e-14 rad (3e-4 vertex by vertex), and the root's exact alignment then failed: two
+/// boundary vertices within 1e-9 rad make its RBF system singular.
+EmbedOptions mergeEmbedOptions();
+
+/// Each merged sphere as a whole, once its children are in: stage 2's final relaxation (its
+/// global solver, the parent loop and the cap held as there). The replay alone leaves what its
+/// insertions made: on stage 2's spheres, the built-in quadruped's Spine2 band inside Spine1's
+/// sphere as spikes of 0.5 rad for 3D edges of 0.02 (thinness 1e-7, E 957 per triangle) and
+/// Chest's shield squeezed to a sixth of its share by 3D area; relaxed as a whole, thinness 0.019,
+/// E 5.1.
+DistortionRelaxOptions mergedSphereRelax();
+
 /// Merges every segment of `p` whose `major[s]` is false into its parent, recursively up to a
 /// major one; returns one MergedSphere per major segment, in segment order. The root segment must
 /// be major (InputError otherwise). Cost: about that of stage 2 for the merged segments.
 std::vector<MergedSphere> mergeSpheres(const SphereParameterization& p, const std::vector<uint8_t>& major,
-                                       const EmbedOptions& options = {});
+                                       const EmbedOptions& options = mergeEmbedOptions(),
+                                       const DistortionRelaxOptions& mergedRelax = mergedSphereRelax());
 
 }  // namespace sm

@@ -1,5 +1,5 @@
-// Area- and angle-faithful relaxation of a spherical embedding, vertex by vertex, never leaving
-// the kernel.
+// Area- and angle-faithful relaxation of a spherical embedding, never leaving the kernel: vertex
+// by vertex, or all vertices at once.
 //
 // Eq. 5.2 and AMSE place vertices well locally, but nothing in them moves area across the
 // sphere: a region squeezed at a coarse level stays squeezed, and Eq. 7.2 (reference ch. 7.1)
@@ -25,11 +25,19 @@
 // becomes an equilateral one of that area, so that a sliver left by a cut does not lock its
 // neighbours.
 //
-// A sweep takes every movable vertex that is not settled: Newton steps in a tangent chart (a
-// finite-difference Hessian; the gradient where it is not positive definite), backtracking
-// until the energy of its triangles decreases and every one of them is still strictly
-// counter-clockwise by the exact predicate (and keeps the shape margin). The embedding
-// therefore stays bijective. Cost: O(sweeps · F); this pass is most of stage 2's time.
+// Two solvers, both keeping every triangle strictly counter-clockwise by the exact predicate (and
+// its shape margin) after every step, so the embedding stays bijective:
+//  - VertexNewton: a sweep takes every movable vertex that is not settled: Newton steps in a
+//    tangent chart (a finite-difference Hessian; the gradient where it is not positive definite),
+//    backtracking until the energy of its triangles decreases. Cost O(F) per sweep, but smooth,
+//    sphere-wide errors fall slowly: stage 2 used to end most relaxations at the sweep limit.
+//  - GlobalNewton (stage 2's): projected Newton on every movable vertex at once. Each triangle's
+//    analytic Hessian in R⁹ (relaxEnergyHessian) is taken to its corners' tangent planes and
+//    projected to positive semi-definite; the sum is solved by sparse LDLᵀ (pattern analysed once
+//    per call); then a backtracking line search over the whole sphere. Where one triangle at its
+//    margin blocks every step, a few vertex sweeps free it and the global steps resume. On the
+//    corpus it ends lower than VertexNewton (fox Eq. 7.1 0.443 → 0.360, cesium_man 0.372 → 0.275)
+//    in fewer iterations. Cost per iteration: O(F) plus the factorization.
 #pragma once
 
 #include <array>
@@ -41,6 +49,10 @@
 namespace sm {
 
 struct DistortionRelaxOptions {
+  /// VertexNewton: vertex by vertex (Gauss–Seidel), a sweep per iteration. GlobalNewton: every
+  /// movable vertex at once, projected Newton on the sparse Hessian (maxSweeps its iterations).
+  enum class Solver { VertexNewton, GlobalNewton };
+  Solver solver = Solver::VertexNewton;
   int maxSweeps = 30;        // >= 0 (0: off)
   int stepsPerVertex = 2;    // accepted steps per vertex per sweep, >= 1
   double areaWeight = 2;     // λ, >= 0 (1 left fox's root sphere at 0.995 within e²; 4 cost angle)
@@ -73,5 +85,10 @@ double areaMeasure(const Vec3& a, const Vec3& b, const Vec3& c);
 /// E of one triangle: rest corners (2D, counter-clockwise), scale s, corners x on the sphere.
 /// +inf when degenerate. Exposed for tests.
 double relaxEnergy(const std::array<Vec2, 3>& rest, double s, double areaWeight, const std::array<Vec3, 3>& x);
+
+/// The same E with its gradient and Hessian in the corners' 3D coordinates (corner k at rows
+/// 3k…3k+2), the global solver's per-triangle model. False where E is +inf. Exposed for tests.
+bool relaxEnergyHessian(const std::array<Vec2, 3>& rest, double s, double areaWeight, const std::array<Vec3, 3>& x,
+                        double& energy, Eigen::Matrix<double, 9, 1>& gradient, Eigen::Matrix<double, 9, 9>& hessian);
 
 }  // namespace sm

@@ -46,7 +46,7 @@ struct EmbedOptions {
   AreaScale areaScale = AreaScale::Sphere;
   /// After each AMSE re-optimization (and at the end): the distortion relaxation that
   /// moves area where the 3D surface has it (distortion_relax.h). maxSweeps = 0 turns it off.
-  DistortionRelaxOptions relax;
+  DistortionRelaxOptions relax{.solver = DistortionRelaxOptions::Solver::GlobalNewton};
   int finalRelaxSweeps = 200;  // the relaxation's sweeps at full resolution
   bool checkEveryStep = false; // full bijectivity check after every insertion and sweep (tests)
 };
