@@ -99,7 +99,9 @@ test('morph of the default pair: contract fields, an exact closed common mesh, a
     for (let i = 0; i < w.count; i++) assert.ok(Math.abs(w.getX(i) + w.getY(i) + w.getZ(i) + w.getW(i) - 1) < 1e-5);
   }
   assert.equal(common.size, j.common_vertices);
-  assert.equal(Math.max(...common), j.common_vertices - 1);
+  let top = -1;  // (not Math.max(...common): a call with one argument per vertex overflows the stack)
+  for (const id of common) top = Math.max(top, id);
+  assert.equal(top, j.common_vertices - 1);
   assert.equal(triangles, j.common_triangles);
 
   // B itself, embedded whole: a valid GLB with the quadruped's joints and clips.
