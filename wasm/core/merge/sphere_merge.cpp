@@ -17,7 +17,9 @@ using VR = SegmentSphere::VertexRole;
 using TR = SegmentSphere::TriangleRole;
 
 // Merges segment c (its stage-2 sphere `child`) into `m` at c's shield.
-void mergeChild(MergedSphere& m, const SegmentSphere& child, int c, const EmbedOptions& options) {
+// `seams` grows by the shield's loop: where the child's region meets the parent's.
+void mergeChild(MergedSphere& m, const SegmentSphere& child, int c, const EmbedOptions& options,
+                std::vector<int>& seams) {
   SegmentSphere& s = m.sphere;
   const auto at = std::find_if(s.shields.begin(), s.shields.end(), [&](const auto& sh) { return sh.child == c; });
   SM_ASSERT(at != s.shields.end(), "a merged segment has a shield in its parent");
@@ -106,6 +108,7 @@ void mergeChild(MergedSphere& m, const SegmentSphere& child, int c, const EmbedO
   s.triangleRole = roles;
   requireBijective(s, nullptr, "after " + what);
   m.mergedSegments.push_back(c);
+  seams.insert(seams.end(), shield.loop.begin(), shield.loop.end());
 }
 
 }  // namespace
@@ -138,18 +141,23 @@ std::vector<MergedSphere> mergeSpheres(const SphereParameterization& p, const st
     m.vertexSegment.assign(sphere.vertexSource.size(), s);
     if (sphere.cap >= 0) m.vertexSegment[sphere.cap] = -1;
     for (const auto& sh : sphere.shields) m.vertexSegment[sh.representative] = sh.child;
+    std::vector<int> seams;
     for (bool again = true; again;) {
       again = false;
       for (const auto& sh : m.sphere.shields)
         if (!major[sh.child]) {
           const int c = sh.child;
-          mergeChild(m, p.spheres[c], c, options);
+          mergeChild(m, p.spheres[c], c, options, seams);
           again = true;
           break;
         }
     }
     if (!m.mergedSegments.empty() && mergedRelax.maxSweeps > 0) {
+      // Every region where stage 2 put it: the loops between merged segments are held.
+      const std::vector<SegmentSphere::VertexRole> roles = m.sphere.vertexRole;
+      for (int v : seams) m.sphere.vertexRole[v] = SegmentSphere::VertexRole::ParentBoundary;
       relaxDistortion(m.sphere, ProgressiveMesh(static_cast<int>(m.sphere.sphere.size()), m.sphere.triangles), mergedRelax);
+      m.sphere.vertexRole = roles;
       requireBijective(m.sphere, nullptr, "after relaxing the merged sphere of segment " + std::to_string(s));
     }
     m.sphere.figures = SphereFigures{};

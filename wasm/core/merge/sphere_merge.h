@@ -38,12 +38,14 @@ struct MergedSphere {
 /// boundary vertices within 1e-9 rad make its RBF system singular.
 EmbedOptions mergeEmbedOptions();
 
-/// Each merged sphere as a whole, once its children are in: stage 2's final relaxation (its
-/// global solver, the parent loop and the cap held as there). The replay alone leaves what its
-/// insertions made: on stage 2's spheres, the built-in quadruped's Spine2 band inside Spine1's
-/// sphere as spikes of 0.5 rad for 3D edges of 0.02 (thinness 1e-7, E 957 per triangle) and
-/// Chest's shield squeezed to a sixth of its share by 3D area; relaxed as a whole, thinness 0.019,
-/// E 5.1.
+/// Each merged sphere, once its children are in: stage 2's final relaxation (its global solver;
+/// the parent loop, the cap and the loops between merged segments held, so that every region
+/// stays where stage 2 put its shield). The replay alone leaves what its insertions made: on
+/// stage 2's spheres, the built-in quadruped's Spine2 band inside Spine1's sphere as spikes of
+/// 0.5 rad for 3D edges of 0.02 (thinness 1e-7, E 957 per triangle) around Chest's shield, with a
+/// third of its share of Spine2's region by 3D area; relaxed, thinness 0.019 and 0.6 of its share.
+/// Relaxed with those loops free, biped↔quadruped by roots and heads (everything merged into the
+/// roots) folded in 48 685 triangles of its morph instead of 2 799: the regions drift apart.
 DistortionRelaxOptions mergedSphereRelax();
 
 /// Merges every segment of `p` whose `major[s]` is false into its parent, recursively up to a
