@@ -181,33 +181,53 @@ TEST(SphereRelax, TriangleHessianMatchesFiniteDifferences) {
 // The relaxation takes a distorted embedding of a regular octahedron back to the regular one
 // (up to a rotation: adjacent vertices a quarter turn apart), never leaving the kernel; vertex by
 // vertex and globally (where a rotation of the whole sphere costs nothing: a singular Hessian).
-class SphereRelaxSolver : public testing::TestWithParam<sm::DistortionRelaxOptions::Solver> {};
 
-TEST_P(SphereRelaxSolver, RestoresAPerturbedOctahedron) {
+class SphereRelaxSolver : public testing::TestWithParam<sm::DistortionRelaxOptions::Solver> {
+ protected:
   const std::vector<std::array<int, 3>> tris = {{0, 1, 2}, {0, 2, 3}, {0, 3, 4}, {0, 4, 1},
                                                 {5, 2, 1}, {5, 3, 2}, {5, 4, 3}, {5, 1, 4}};
-  sm::SegmentSphere s;
-  s.position = {Z, X, Y, -X, -Y, -Z};
-  s.sphere = {sm::Vec3(0.3, 0.2, 1).normalized(), sm::Vec3(1, 0.3, 0.2).normalized(), Y, -X,
-              sm::Vec3(0.1, -1, -0.4).normalized(), -Z};
-  s.triangles = tris;
-  s.vertexRole.assign(6, sm::SegmentSphere::VertexRole::Own);
-  s.triangleRole.assign(8, sm::SegmentSphere::TriangleRole::Own);
-  sm::ProgressiveMesh mesh(6, tris);
+  sm::SegmentSphere s = [this] {
+    sm::SegmentSphere o;
+    o.position = {Z, X, Y, -X, -Y, -Z};
+    o.sphere = {sm::Vec3(0.3, 0.2, 1).normalized(), sm::Vec3(1, 0.3, 0.2).normalized(), Y, -X,
+                sm::Vec3(0.1, -1, -0.4).normalized(), -Z};
+    o.triangles = tris;
+    o.vertexRole.assign(6, sm::SegmentSphere::VertexRole::Own);
+    o.triangleRole.assign(8, sm::SegmentSphere::TriangleRole::Own);
+    return o;
+  }();
+  sm::ProgressiveMesh mesh{6, tris};
+  sm::DistortionRelaxOptions o = [] {
+    sm::DistortionRelaxOptions r;
+    r.solver = GetParam();
+    r.maxSweeps = 500;
+    r.tolerance = 0;
+    r.settled = 0;
+    return r;
+  }();
+};
+
+TEST_P(SphereRelaxSolver, RestoresAPerturbedOctahedron) {
   ASSERT_EQ(sm::countInverted(s), 0);
-  sm::DistortionRelaxOptions o;
-  o.solver = GetParam();
-  o.maxSweeps = 500;
-  o.tolerance = 0;
-  o.settled = 0;
   int checks = 0, calls = 0;
-  const int sweeps = sm::relaxDistortion(s, mesh, o, [&] { ++calls, checks += sm::countInverted(s) == 0; });
+  const int sweeps = sm::relaxDistortion(s, mesh, o, {}, [&] { ++calls, checks += sm::countInverted(s) == 0; });
   EXPECT_GT(checks, 0);
   EXPECT_EQ(checks, calls);
   EXPECT_GT(sweeps, 0);
   EXPECT_EQ(sm::countInverted(s), 0);
   for (const auto& t : tris)
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(sm::arcLength(s.sphere[t[k]], s.sphere[t[(k + 1) % 3]]), kPi / 2, 1e-4);
+}
+
+// Held vertices stay exactly where they are; the rest relax around them. With −X and −Z held the
+// regular octahedron is pinned (no rotation left), so every other vertex goes to its own axis.
+TEST_P(SphereRelaxSolver, KeepsHeldVerticesWhereTheyAre) {
+  const std::vector<uint8_t> held = {0, 0, 0, 1, 0, 1};
+  EXPECT_GT(sm::relaxDistortion(s, mesh, o, held), 0);
+  EXPECT_EQ(s.sphere[3], -X);  // exactly
+  EXPECT_EQ(s.sphere[5], -Z);
+  EXPECT_EQ(sm::countInverted(s), 0);
+  for (int v : {0, 1, 2, 4}) EXPECT_LT((s.sphere[v] - s.position[v]).norm(), 1e-4) << v;
 }
 
 INSTANTIATE_TEST_SUITE_P(SphereRelax, SphereRelaxSolver,

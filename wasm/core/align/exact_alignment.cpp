@@ -179,11 +179,7 @@ ExactAlignmentStats alignExactly(SegmentSphere& sphere, std::span<const int> bou
     stats.foldedByField = countInverted(sphere);
     done = done && untangled();
     if (done) {
-      std::vector<SegmentSphere::VertexRole> roles = sphere.vertexRole;
-      for (int v = 0; v < V; ++v)
-        if (isBoundary[v]) sphere.vertexRole[v] = SegmentSphere::VertexRole::ParentBoundary;
-      relaxDistortion(sphere, ProgressiveMesh(V, sphere.triangles), options.relax);
-      sphere.vertexRole = roles;
+      relaxDistortion(sphere, ProgressiveMesh(V, sphere.triangles), options.relax, isBoundary);
       stats.inverted = countInverted(sphere);
       if (!isBijective(sphere)) throw InvariantError(what + ": not bijective after the exact alignment");
       return stats;
@@ -197,15 +193,13 @@ ExactAlignmentStats alignExactly(SegmentSphere& sphere, std::span<const int> bou
   std::vector<std::vector<int>> around(V);
   for (std::size_t t = 0; t < sphere.triangles.size(); ++t)
     for (int v : sphere.triangles[t]) around[v].push_back(static_cast<int>(t));
-  std::vector<SegmentSphere::VertexRole> roles = sphere.vertexRole;
-  for (int v = 0; v < V; ++v)
-    if (isBoundary[v]) sphere.vertexRole[v] = SegmentSphere::VertexRole::ParentBoundary;
+  // The boundary is held in every relaxation below: it moves only along its paths.
   // Room first: the free vertices relaxed with the boundary where it is (a sliver left by the
   // embedding inverts under any move of its corners).
   sphere.sphere = start;
   DistortionRelaxOptions prepare = options.relax;
   prepare.maxSweeps = std::max(prepare.maxSweeps, 50);
-  relaxDistortion(sphere, mesh, prepare);
+  relaxDistortion(sphere, mesh, prepare, isBoundary);
   // A free vertex left flat on an edge between two boundary vertices (as a merge's replay left
   // them on the built-in quadruped's Spine1 sphere before merged spheres were relaxed as a whole)
   // blocks every boundary vertex of that triangle: the relaxation does not lift it, its kernel's
@@ -226,7 +220,6 @@ ExactAlignmentStats alignExactly(SegmentSphere& sphere, std::span<const int> bou
   std::vector<Vec3> current = relaxed, trial(V);
   auto giveUp = [&](const std::string& why) {
     sphere.sphere = current;
-    sphere.vertexRole = roles;
     throw InvariantError(what + ": the exact alignment cannot move the boundary to its targets without folding " + why +
                          " (stuck at " + std::to_string(least()) + " of the way)");
   };
@@ -246,7 +239,7 @@ ExactAlignmentStats alignExactly(SegmentSphere& sphere, std::span<const int> bou
       sphere.sphere = trial;
       if (isBijective(sphere) || untangle(sphere, isBoundary)) {
         for (double& s : at) s = std::max(s, next);
-        relaxDistortion(sphere, mesh, options.relax);
+        relaxDistortion(sphere, mesh, options.relax, isBoundary);
         current = sphere.sphere;
         step = std::min(1.0, 2 * step);
         ++stats.steps;
@@ -285,27 +278,26 @@ ExactAlignmentStats alignExactly(SegmentSphere& sphere, std::span<const int> bou
         const int grown = static_cast<int>(sphere.sphere.size());
         isBoundary.resize(grown, 0);
         indexOf.resize(grown, -1);
-        for (int v = V; v < grown; ++v) roles.push_back(sphere.vertexRole[v]), start.push_back(sphere.sphere[v]);
+        for (int v = V; v < grown; ++v) start.push_back(sphere.sphere[v]);
         end.resize(grown);
         V = grown;
         mesh = ProgressiveMesh(V, sphere.triangles);
         around.assign(V, {});
         for (std::size_t t = 0; t < sphere.triangles.size(); ++t)
           for (int v : sphere.triangles[t]) around[v].push_back(static_cast<int>(t));
-        relaxDistortion(sphere, mesh, options.relax);
+        relaxDistortion(sphere, mesh, options.relax, isBoundary);
         current = sphere.sphere;
         trial.resize(V);
         continue;
       }
       giveUp("(no boundary vertex can move on its own)");
     }
-    relaxDistortion(sphere, mesh, options.relax);
+    relaxDistortion(sphere, mesh, options.relax, isBoundary);
     current = sphere.sphere;
     ++stats.steps;
     step = 2 * options.localStep;  // the field again
   }
   for (std::size_t k = 0; k < boundary.size(); ++k) sphere.sphere[boundary[k]] = targets[k];
-  sphere.vertexRole = roles;
   if (!near) stats.rbfMaxDisplacement = spanOf(sphere.sphere);
   stats.inverted = countInverted(sphere);
   if (!isBijective(sphere)) throw InvariantError(what + ": not bijective after the exact alignment");

@@ -108,7 +108,6 @@ ShieldLayoutStats layOutShields(SegmentSphere& s, std::span<const Vec3> targets,
   for (int v = 0; v < V; ++v) fixed[v] = s.vertexRole[v] == Role::ParentBoundary || s.vertexRole[v] == Role::Cap;
   fattenNeedles(s, fixed, 1e-9);
   const ProgressiveMesh mesh(V, s.triangles);
-  const std::vector<Role> roles = s.vertexRole;
   const double floor = std::min(thinnestTriangle(s), 1e-9);  // (no step makes the thinnest triangle thinner)
   std::vector<Vec3> saved;
   // Shrink: every shield's loop towards its representative copy (moved first to the middle of its
@@ -119,10 +118,10 @@ ShieldLayoutStats layOutShields(SegmentSphere& s, std::span<const Vec3> targets,
   // The relaxation holds the loops shrunk so far: free, they spread out again to ease their
   // neighbours (the built-in quadruped's root: its biggest shield ended the layout at 1.56 rad
   // from 1.67 with the loops free, at 0.97 with them held).
-  std::vector<Role> shrinking = s.vertexRole;
+  std::vector<uint8_t> shrunk(V, 0);
   for (int k = 0; k < S && options.shrinkRadius > 0; ++k) {
     const SegmentSphere::Shield& shield = s.shields[k];
-    for (int v : shield.loop) shrinking[v] = Role::ParentBoundary;
+    for (int v : shield.loop) shrunk[v] = 1;
     for (int round = 0; round < 40; ++round) {
       centreRepresentative(s, shield);
       const Vec3 c = s.sphere[shield.representative];
@@ -145,13 +144,12 @@ ShieldLayoutStats layOutShields(SegmentSphere& s, std::span<const Vec3> targets,
         if (!ok) s.sphere = saved;
       }
       if (!ok) break;
-      std::swap(s.vertexRole, shrinking);
-      relaxDistortion(s, mesh, options.relax);
-      std::swap(s.vertexRole, shrinking);
+      relaxDistortion(s, mesh, options.relax, shrunk);
     }
   }
   // The drag's relaxations hold the representative copies (the loops are free to make room).
-  for (const auto& shield : s.shields) s.vertexRole[shield.representative] = Role::ParentBoundary;
+  std::vector<uint8_t> copies(V, 0);
+  for (const auto& shield : s.shields) copies[shield.representative] = 1;
   std::vector<Vec3> goal(S);
   std::vector<double> radius(S);
   for (int k = 0; k < S; ++k) {
@@ -183,7 +181,7 @@ ShieldLayoutStats layOutShields(SegmentSphere& s, std::span<const Vec3> targets,
           double w;
           if (shieldOf[v] == k) {
             w = 1;
-          } else if (shieldOf[v] >= 0 || roles[v] != Role::Own) {
+          } else if (shieldOf[v] >= 0 || s.vertexRole[v] != Role::Own) {
             w = 0;
           } else {
             const double d = arcLength(saved[v], centre);
@@ -199,10 +197,9 @@ ShieldLayoutStats layOutShields(SegmentSphere& s, std::span<const Vec3> targets,
       moved = std::max(moved, step);
     }
     if (done) break;
-    relaxDistortion(s, mesh, options.relax);
+    relaxDistortion(s, mesh, options.relax, copies);
     if (moved == 0) break;  // every shield that is not there is blocked
   }
-  s.vertexRole = roles;
   if (!isBijective(s)) throw InvariantError(what + ": not bijective after the layout");
   stats.after = farthest();
   return stats;

@@ -154,10 +154,10 @@ std::vector<MergedSphere> mergeSpheres(const SphereParameterization& p, const st
     }
     if (!m.mergedSegments.empty() && mergedRelax.maxSweeps > 0) {
       // Every region where stage 2 put it: the loops between merged segments are held.
-      const std::vector<SegmentSphere::VertexRole> roles = m.sphere.vertexRole;
-      for (int v : seams) m.sphere.vertexRole[v] = SegmentSphere::VertexRole::ParentBoundary;
-      relaxDistortion(m.sphere, ProgressiveMesh(static_cast<int>(m.sphere.sphere.size()), m.sphere.triangles), mergedRelax);
-      m.sphere.vertexRole = roles;
+      std::vector<uint8_t> held(m.sphere.sphere.size(), 0);
+      for (int v : seams) held[v] = 1;
+      relaxDistortion(m.sphere, ProgressiveMesh(static_cast<int>(m.sphere.sphere.size()), m.sphere.triangles), mergedRelax,
+                      held);
       requireBijective(m.sphere, nullptr, "after relaxing the merged sphere of segment " + std::to_string(s));
     }
     m.sphere.figures = SphereFigures{};

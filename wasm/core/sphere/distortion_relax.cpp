@@ -18,6 +18,11 @@ using Rest = std::array<Vec2, 3>;
 using Role = SegmentSphere::TriangleRole;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// The vertices a relaxation moves: active, movable by their role, and not held.
+bool movesIn(const SegmentSphere& sphere, const ProgressiveMesh& mesh, const std::vector<uint8_t>& held, int v) {
+  return mesh.isVertexActive(v) && sphere.isMovable(v) && (static_cast<std::size_t>(v) >= held.size() || !held[v]);
+}
+
 // A 3D triangle in a frame of its plane: a at the origin, b on the x axis, c above it.
 Rest flatten(const Vec3& a, const Vec3& b, const Vec3& c) {
   const Eigen::Matrix2d E = planarEdges(a, b, c);
@@ -218,15 +223,16 @@ double sphereScaleOf(const ProgressiveMesh& mesh, const std::vector<Vec3>& X, co
 // once, at most `limit` of them. `stalled` when a step found no descent that keeps every triangle
 // counter-clockwise with its shape margin (one triangle at its margin blocks the whole step).
 int relaxGlobalNewton(SegmentSphere& sphere, const ProgressiveMesh& mesh, const DistortionRelaxOptions& options,
-                      const std::vector<Rest>& rest, const std::vector<uint8_t>& counted, double restTotal,
-                      const std::function<void()>& afterSweep, int limit, bool& stalled) {
+                      const std::vector<uint8_t>& held, const std::vector<Rest>& rest,
+                      const std::vector<uint8_t>& counted, double restTotal, const std::function<void()>& afterSweep,
+                      int limit, bool& stalled) {
   stalled = false;
   std::vector<Vec3>& X = sphere.sphere;
   const int T = mesh.triangleSlots();
   std::vector<int> index(mesh.vertexSlots(), -1);
   int M = 0;
   for (int v = 0; v < mesh.vertexSlots(); ++v)
-    if (mesh.isVertexActive(v) && sphere.isMovable(v)) index[v] = M++;
+    if (movesIn(sphere, mesh, held, v)) index[v] = M++;
   if (M == 0) return 0;
   std::vector<int> active;   // counted triangles with a movable corner: the energy that changes
   std::vector<int> checked;  // all triangles with a movable corner: orientation and margin kept
@@ -377,7 +383,7 @@ int relaxGlobalNewton(SegmentSphere& sphere, const ProgressiveMesh& mesh, const 
 }  // namespace
 
 int relaxDistortion(SegmentSphere& sphere, const ProgressiveMesh& mesh, const DistortionRelaxOptions& options,
-                    const std::function<void()>& afterSweep) {
+                    const std::vector<uint8_t>& held, const std::function<void()>& afterSweep) {
   if (options.maxSweeps <= 0) return 0;
   std::vector<Vec3>& X = sphere.sphere;
   // Rest positions: a shield's representative copy sits at the centre of the child's loop.
@@ -418,7 +424,7 @@ int relaxDistortion(SegmentSphere& sphere, const ProgressiveMesh& mesh, const Di
   int sweeps = 0, handBack = options.maxSweeps;
   auto newton = [&] {
     bool stalled = false;
-    sweeps += relaxGlobalNewton(sphere, mesh, options, rest, counted, restTotal, afterSweep,
+    sweeps += relaxGlobalNewton(sphere, mesh, options, held, rest, counted, restTotal, afterSweep,
                                 options.maxSweeps - sweeps, stalled);
     handBack = sweeps + kSweepsAfterStall;
     return stalled;
@@ -426,7 +432,7 @@ int relaxDistortion(SegmentSphere& sphere, const ProgressiveMesh& mesh, const Di
   if (global && !newton()) return sweeps;
   std::vector<int> movable;
   for (int v = 0; v < mesh.vertexSlots(); ++v)
-    if (mesh.isVertexActive(v) && sphere.isMovable(v)) movable.push_back(v);
+    if (movesIn(sphere, mesh, held, v)) movable.push_back(v);
   std::vector<double> step(mesh.vertexSlots(), 0.0);  // last accepted step per vertex (rad)
   std::vector<uint8_t> dirty(mesh.vertexSlots(), 0);  // to visit in the next sweep
   for (int v : movable) dirty[v] = 1;

@@ -41,7 +41,9 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <functional>
+#include <vector>
 
 #include "sphere/progressive_mesh.h"
 #include "sphere/sphere_param.h"
@@ -74,10 +76,12 @@ struct DistortionRelaxOptions {
   double margin = 1e-5;
 };
 
-/// Relaxes the active vertices of `mesh` (positions in sphere.sphere). `afterSweep` (may be
-/// empty) is called after every sweep. Returns the sweeps run.
+/// Relaxes the active movable vertices of `mesh` (positions in sphere.sphere; the parent loop and
+/// the cap stay fixed), except those flagged in `held` (vertices past its end are not held): a caller
+/// that holds loops or shields where they are says so here. `afterSweep` (may be empty) is called
+/// after every sweep. Returns the sweeps run.
 int relaxDistortion(SegmentSphere& sphere, const ProgressiveMesh& mesh, const DistortionRelaxOptions& options,
-                    const std::function<void()>& afterSweep = {});
+                    const std::vector<uint8_t>& held = {}, const std::function<void()>& afterSweep = {});
 
 /// 4·tan(E/4) of the spherical excess E of the triangle (a, b, c).
 double areaMeasure(const Vec3& a, const Vec3& b, const Vec3& c);

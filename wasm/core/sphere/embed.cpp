@@ -213,7 +213,7 @@ void embedProgressively(SegmentSphere& sphere, ProgressiveMesh& mesh, const Embe
       if (options.areaScale == EmbedOptions::AreaScale::Sphere) search.setAreaScale(sphereAreaScale(sphere, mesh));
       search.setShape(options.optimizeShape);
       optimizeVertexDistribution(sphere, mesh, search, options.amse, check);
-      relaxDistortion(sphere, mesh, options.relax, check);
+      relaxDistortion(sphere, mesh, options.relax, {}, check);
       search.setShape(options.kernel.shape);
       while (nextOptimize <= mesh.activeVertices()) nextOptimize *= options.optimizeRatio;
     }
@@ -226,7 +226,7 @@ void embedProgressively(SegmentSphere& sphere, ProgressiveMesh& mesh, const Embe
   optimizeVertexDistribution(sphere, mesh, search, last, check);
   DistortionRelaxOptions relax = options.relax;
   if (relax.maxSweeps > 0) relax.maxSweeps = options.finalRelaxSweeps;
-  relaxDistortion(sphere, mesh, relax, check);
+  relaxDistortion(sphere, mesh, relax, {}, check);
 }
 
 }  // namespace sm

@@ -187,7 +187,6 @@ ShieldUntwistStats untwistShields(SegmentSphere& s, const ShieldUntwistOptions& 
   std::vector<std::vector<double>> weight(S);
   for (int k = 0; k < S; ++k) weight[k] = harmonicWeight(s, graph, held, k);
   const ProgressiveMesh mesh(V, s.triangles);
-  const std::vector<Role> roles = s.vertexRole;
   const double floor = std::min(thinnestTriangle(s), 1e-9);
   std::vector<double> twist = shieldTwists(s);
   stats.before = largest(twist);
@@ -215,12 +214,7 @@ ShieldUntwistStats untwistShields(SegmentSphere& s, const ShieldUntwistOptions& 
     }
     if (!open || !turned) break;
     // Room for the next turn: the rest relaxed, every shield held where it now is.
-    for (const SegmentSphere::Shield& shield : s.shields) {
-      for (int v : shield.loop) s.vertexRole[v] = Role::ParentBoundary;
-      s.vertexRole[shield.representative] = Role::ParentBoundary;
-    }
-    relaxDistortion(s, mesh, options.relax);
-    s.vertexRole = roles;
+    relaxDistortion(s, mesh, options.relax, held);
     twist = shieldTwists(s);
   }
   if (!isBijective(s)) throw InvariantError(what + ": not bijective after");
