@@ -539,8 +539,8 @@ namespace {
 // The hand-made pairings of tests/pairs (issue 5, item 7; the corpus's characters are skipped
 // without it): item 4's invariants after merging and after alignment. Quadruped–hexapod's
 // hierarchical run is BuiltinQuadrupedAndHexapodByTheirFullPairingFile above. Left out because
-// they do not align yet (the issue notes say where they stop): fox–husky and fox–cesium_man in
-// both modes, and the piece-wise mode of horse–deer and deer–husky.
+// they do not align yet (the issue notes say where they stop): the piece-wise mode of fox–husky,
+// deer–husky and fox–cesium_man, and of the suggested pairings.
 struct PairingCase {
   const char* name;
   bool piecewise;
@@ -643,13 +643,16 @@ TEST(AlignCharacters, CesiumManToBipedHierarchicalMorphDistortsLessThanPiecewise
 }
 
 INSTANTIATE_TEST_SUITE_P(Corpus, AlignPairingFile,
-                         ::testing::Values(PairingCase{"horse-deer", false}, PairingCase{"alpaca-horse", false, false, true},
+                         ::testing::Values(PairingCase{"fox-husky", false}, PairingCase{"fox-cesium_man", false},
+                                           PairingCase{"horse-deer", false}, PairingCase{"alpaca-horse", false, false, true},
                                            PairingCase{"deer-husky", false}, PairingCase{"cesium_man-biped", false, false, true},
                                            PairingCase{"quadruped-fox", false, false, true},
                                            PairingCase{"cesium_man-biped", true}, PairingCase{"quadruped-hexapod", true},
                                            PairingCase{"alpaca-horse", true}, PairingCase{"quadruped-fox", true},
-                                           // suggest-pairs' pairings (fox-cesium_man's root does not align yet)
-                                           PairingCase{"fox-husky", false, true}, PairingCase{"horse-deer", false, true},
+                                           PairingCase{"horse-deer", true},
+                                           // suggest-pairs' pairings
+                                           PairingCase{"fox-husky", false, true}, PairingCase{"fox-cesium_man", false, true},
+                                           PairingCase{"horse-deer", false, true},
                                            PairingCase{"alpaca-horse", false, true}, PairingCase{"deer-husky", false, true},
                                            PairingCase{"cesium_man-biped", false, true},
                                            PairingCase{"quadruped-fox", false, true},
