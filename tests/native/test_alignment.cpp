@@ -539,8 +539,8 @@ namespace {
 // The hand-made pairings of tests/pairs (issue 5, item 7; the corpus's characters are skipped
 // without it): item 4's invariants after merging and after alignment. Quadruped–hexapod's
 // hierarchical run is BuiltinQuadrupedAndHexapodByTheirFullPairingFile above. Left out because
-// they do not align yet (the issue notes say where they stop): the piece-wise mode of fox–husky,
-// deer–husky and fox–cesium_man, and of the suggested pairings.
+// they do not align yet (the issue notes say where they stop): fox–husky and fox–cesium_man
+// piece-wise, by their files and by suggest-pairs.
 struct PairingCase {
   const char* name;
   bool piecewise;
@@ -649,14 +649,18 @@ INSTANTIATE_TEST_SUITE_P(Corpus, AlignPairingFile,
                                            PairingCase{"quadruped-fox", false, false, true},
                                            PairingCase{"cesium_man-biped", true}, PairingCase{"quadruped-hexapod", true},
                                            PairingCase{"alpaca-horse", true}, PairingCase{"quadruped-fox", true},
-                                           PairingCase{"horse-deer", true},
+                                           PairingCase{"horse-deer", true}, PairingCase{"deer-husky", true},
                                            // suggest-pairs' pairings
                                            PairingCase{"fox-husky", false, true}, PairingCase{"fox-cesium_man", false, true},
                                            PairingCase{"horse-deer", false, true},
                                            PairingCase{"alpaca-horse", false, true}, PairingCase{"deer-husky", false, true},
                                            PairingCase{"cesium_man-biped", false, true},
                                            PairingCase{"quadruped-fox", false, true},
-                                           PairingCase{"quadruped-hexapod", false, true}),
+                                           PairingCase{"quadruped-hexapod", false, true},
+                                           PairingCase{"horse-deer", true, true}, PairingCase{"alpaca-horse", true, true},
+                                           PairingCase{"deer-husky", true, true}, PairingCase{"cesium_man-biped", true, true},
+                                           PairingCase{"quadruped-fox", true, true},
+                                           PairingCase{"quadruped-hexapod", true, true}),
                          [](const ::testing::TestParamInfo<PairingCase>& info) {
                            std::string n = info.param.name;
                            std::replace(n.begin(), n.end(), '-', '_');

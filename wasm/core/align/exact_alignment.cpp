@@ -223,11 +223,36 @@ ExactAlignmentStats alignExactly(SegmentSphere& sphere, std::span<const int> bou
     throw InvariantError(what + ": the exact alignment cannot move the boundary to its targets without folding " + why +
                          " (stuck at " + std::to_string(least()) + " of the way)");
   };
+  // Where the flow is stuck, the rest of the way at once: the boundary at its targets, the free
+  // vertices by the field from the last bijective state, their folds untangled against that
+  // state's shapes. (Deer↔husky piece-wise: B's root stuck at 0.83 of the way with every
+  // boundary vertex blocked by a sliver of its ring; at once, 508 folds, untangled.)
+  auto finish = [&] {
+    if (!options.untangle) return false;
+    std::vector<Vec3> to(B);
+    for (std::size_t k = 0; k < B; ++k) to[k] = path(boundary[k], 1.0);
+    fieldStep(current, to, trial);
+    sphere.sphere = trial;
+    const WinslowUntangleResult r = untangleWinslow(sphere, current, isBoundary, options.winslow);
+    stats.untangleIterations += r.iterations;
+    if (!r.bijective) {
+      sphere.sphere = current;
+      return false;
+    }
+    std::fill(at.begin(), at.end(), 1.0);
+    relaxDistortion(sphere, mesh, options.relax, isBoundary);
+    current = sphere.sphere;
+    ++stats.steps;
+    return true;
+  };
   double step = 0.5;
   int refinements = 0;
   stats.steps = 0;
   for (int attempts = 0; least() < 1; ++attempts) {
-    if (attempts == options.maxSteps) giveUp("within " + std::to_string(options.maxSteps) + " steps");
+    if (attempts == options.maxSteps) {
+      if (finish()) break;
+      giveUp("within " + std::to_string(options.maxSteps) + " steps");
+    }
     const double done = least();
     if (step >= options.localStep) {
       // The field of this step's boundary moves, from where the boundary is now (a flow: each
@@ -290,6 +315,7 @@ ExactAlignmentStats alignExactly(SegmentSphere& sphere, std::span<const int> bou
         trial.resize(V);
         continue;
       }
+      if (finish()) break;
       giveUp("(no boundary vertex can move on its own)");
     }
     relaxDistortion(sphere, mesh, options.relax, isBoundary);

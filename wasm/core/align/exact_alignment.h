@@ -23,10 +23,14 @@
 //  - below localStep, the boundary vertices advance one by one instead, each as far along its
 //    path as its own ring stays counter-clockwise, the relaxation making room after each round;
 //  - when no boundary vertex can move, long edges that the flow stretched are split and the flow
-//    goes on.
+//    goes on;
+//  - when nothing is left to split (or after maxSteps tries), the rest of the way at once: the
+//    boundary at its targets, the free vertices by the field from the last bijective state,
+//    untangled as in 2 against that state's shapes.
 // Whatever succeeds is relaxed (distortion_relax.h, the boundary held). The boundary ends exactly
 // at its targets, or the function throws InvariantError naming the sphere: when nothing can move
-// (target loops that cross one another), or after maxSteps tries of the flow.
+// (target loops that cross one another) or after maxSteps tries of the flow, and the last
+// untangling leaves folds.
 //
 // Invariant (checked): every triangle strictly counter-clockwise by the exact predicate at the end
 // (and after every accepted step).

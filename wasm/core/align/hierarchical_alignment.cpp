@@ -655,17 +655,19 @@ Alignment alignCharacters(const SphereParameterization& pa, const SphereParamete
   if (options.layout) attempts.push_back({true, false, options.piecewise ? options.boneAxis.window : circle});
   std::exception_ptr first;
   std::vector<std::string> failed;
+  auto record = [&](const std::exception& e) {
+    if (!first) first = std::current_exception();
+    failed.push_back(e.what());
+  };
   for (const auto& [layout, untwist, window] : attempts) {
     try {
       Alignment out = align(layout, untwist, window);
       out.failedAttempts = std::move(failed);
       return out;
     } catch (const InvariantError& e) {
-      if (!first) first = std::current_exception();
-      failed.push_back(e.what());
+      record(e);
     } catch (const InputError& e) {  // (a degenerate RBF system: boundary vertices a hair apart)
-      if (!first) first = std::current_exception();
-      failed.push_back(e.what());
+      record(e);
     }
   }
   std::rethrow_exception(first);
