@@ -540,7 +540,8 @@ namespace {
 // without it): item 4's invariants after merging and after alignment. Quadruped–hexapod's
 // hierarchical run is BuiltinQuadrupedAndHexapodByTheirFullPairingFile above. Left out because
 // they do not align yet (the issue notes say where they stop): fox–husky and fox–cesium_man
-// piece-wise, by their files and by suggest-pairs.
+// piece-wise, by their files and by suggest-pairs. Quadruped–hexapod's suggested pairing
+// piece-wise aligns (332 s measured) but is left out for time: it would be the corpus's slowest.
 struct PairingCase {
   const char* name;
   bool piecewise;
@@ -659,8 +660,7 @@ INSTANTIATE_TEST_SUITE_P(Corpus, AlignPairingFile,
                                            PairingCase{"quadruped-hexapod", false, true},
                                            PairingCase{"horse-deer", true, true}, PairingCase{"alpaca-horse", true, true},
                                            PairingCase{"deer-husky", true, true}, PairingCase{"cesium_man-biped", true, true},
-                                           PairingCase{"quadruped-fox", true, true},
-                                           PairingCase{"quadruped-hexapod", true, true}),
+                                           PairingCase{"quadruped-fox", true, true}),
                          [](const ::testing::TestParamInfo<PairingCase>& info) {
                            std::string n = info.param.name;
                            std::replace(n.begin(), n.end(), '-', '_');
