@@ -12,6 +12,7 @@
 
 #include "align/bone_axis_rotation.h"
 #include "align/loop_correspondence.h"
+#include "align/piecewise_roll.h"
 #include "align/rbf_displacement.h"
 #include "align/root_rotation.h"
 #include "common/error.h"
@@ -435,6 +436,68 @@ TEST(AlignBoneAxis, NothingToAlignAndBadInput) {
   sm::BoneAxisOptions options;
   options.scanSteps = 4;
   EXPECT_THROW(sm::boneAxisRotation(sm::BoneAxisInput{}, options), sm::InputError);
+}
+
+// ---- The piece-wise baseline's turn about the bone axis ------------------------------------
+
+// A segment sphere of small triangles scattered over the sphere, its bind positions a bent,
+// uneven ellipsoid of the sphere points (so that its moment is no multiple of a rotation).
+sm::SegmentSphere scatteredSegment(Random& random, int triangles) {
+  sm::SegmentSphere s;
+  for (int t = 0; t < triangles; ++t) {
+    const Vec3 c = random.unit();
+    const Vec3 u = c.unitOrthogonal(), w = c.cross(u);
+    const int first = static_cast<int>(s.sphere.size());
+    for (int k = 0; k < 3; ++k) {
+      const double angle = 2 * kPi * k / 3;
+      const Vec3 p = (c + 0.05 * (std::cos(angle) * u + std::sin(angle) * w)).normalized();
+      s.sphere.push_back(p);
+      s.position.push_back(Vec3(0.3 * p.x() + 0.1 * p.z() * p.z(), 0.8 * p.y(), 2.0 * p.z()) + Vec3(1, 2, 3));
+    }
+    s.triangles.push_back({first, first + 1, first + 2});
+    s.triangleRole.push_back(sm::SegmentSphere::TriangleRole::Own);
+  }
+  return s;
+}
+
+// B is A's surface on a sphere turned by −ψ about the axis and then tilted (its axis elsewhere),
+// in a bind space turned by Sᵀ: the roll undoes exactly that, from the surfaces alone.
+TEST(AlignPiecewiseRoll, RecoversAKnownRollFromTheSurfaces) {
+  Random random;
+  const sm::SegmentSphere a = scatteredSegment(random, 200);
+  const Vec3 axis = Vec3(0.2, -0.3, 1).normalized();
+  for (const double psi : {0.3, -2.0, 3.0}) {
+    const Mat3 tilt = random.rotation(), s = random.rotation();
+    const Mat3 toB = tilt * turn(-psi, axis);  // A's sphere point p is B's toB·p
+    sm::SegmentSphere b = a;
+    for (Vec3& p : b.sphere) p = toB * p;
+    for (Vec3& x : b.position) x = s.transpose() * x;
+    const sm::PiecewiseRoll r = sm::piecewiseRoll(a, b, s, sm::minimalRotation(tilt * axis, axis), axis, {}, {});
+    EXPECT_LT(rotationGap(r.rotation, toB.transpose()), 1e-12) << psi;
+    // Matching fits: the share of A's across the axis (|G P|² over |G|², P = I − a aᵀ).
+    const Mat3 g = sm::surfaceOverSphere(a), across = g * (Mat3::Identity() - axis * axis.transpose());
+    EXPECT_NEAR(r.surfaceStrength, across.squaredNorm() / g.squaredNorm(), 1e-12);
+    EXPECT_GT(r.surfaceStrength, 0.2);  // 0.297: the ellipsoid is longest near the axis
+    EXPECT_NEAR(r.angle, r.surfaceAngle, 1e-15);
+  }
+}
+
+// With no own triangles, the children alone: each counts with the product of its distances from
+// the axis on the two sides (Eq. 6.1's chord form), so the turn is their weighted circular mean,
+// by hand; a child on the axis counts for nothing.
+TEST(AlignPiecewiseRoll, ChildrenByHand) {
+  const sm::SegmentSphere none;
+  const Vec3 axis = Z;
+  const Vec3 a1 = X, a2 = Vec3(0, std::sin(deg(30)), std::cos(deg(30)));
+  const std::vector<Vec3> childA = {a1, a2, Z};
+  const std::vector<Vec3> childB = {turn(-0.2, Z) * a1, turn(-1.0, Z) * a2, Z};
+  const sm::PiecewiseRoll r = sm::piecewiseRoll(none, none, Mat3::Identity(), Mat3::Identity(), axis, childA, childB);
+  EXPECT_NEAR(r.angle, std::atan2(std::sin(0.2) + 0.25 * std::sin(1.0), std::cos(0.2) + 0.25 * std::cos(1.0)), 1e-14);
+  EXPECT_EQ(r.surfaceStrength, 0);
+  EXPECT_LT(rotationGap(r.rotation, turn(r.angle, Z)), 1e-14);
+  // Nothing fixes it: no turn.
+  EXPECT_EQ(sm::piecewiseRoll(none, none, Mat3::Identity(), Mat3::Identity(), axis, {}, {}).angle, 0);
+  EXPECT_THROW(sm::piecewiseRoll(none, none, Mat3::Identity(), Mat3::Identity(), axis, childA, {}), sm::InputError);
 }
 
 // ---- Eq. 6.6 -------------------------------------------------------------------------------

@@ -538,10 +538,10 @@ namespace {
 
 // The hand-made pairings of tests/pairs (issue 5, item 7; the corpus's characters are skipped
 // without it): item 4's invariants after merging and after alignment. Quadruped–hexapod's
-// hierarchical run is BuiltinQuadrupedAndHexapodByTheirFullPairingFile above. Left out because
-// they do not align yet (the issue notes say where they stop): fox–husky and fox–cesium_man
-// piece-wise, by their files and by suggest-pairs. Quadruped–hexapod's suggested pairing
-// piece-wise aligns (332 s measured) but is left out for time: it would be the corpus's slowest.
+// hierarchical run is BuiltinQuadrupedAndHexapodByTheirFullPairingFile above. Quadruped–hexapod's
+// suggested pairing piece-wise aligns (332 s measured) but is left out for time. Fox–cesium_man
+// piece-wise goes through only with the child twist (AlignOptions::childTwist), after two failed
+// attempts: 292 s and 257 s on the command line, the corpus's slowest.
 struct PairingCase {
   const char* name;
   bool piecewise;
@@ -549,6 +549,8 @@ struct PairingCase {
   /// R⊥ found near R_pat (the first attempts of alignCharacters, the limbs' twist following their
   /// 3D shape) rather than anywhere on the circle: measured so, and kept so.
   bool geometric = false;
+  /// Piece-wise: aligned only with the child twist (AlignOptions::childTwist); measured so.
+  bool childTwist = false;
 };
 
 void PrintTo(const PairingCase& c, std::ostream* os) {
@@ -579,8 +581,11 @@ TEST_P(AlignPairingFile, KeepsTheInvariants) {
   EXPECT_EQ(al.pairs.size(), pairing.pairs.size());
   EXPECT_EQ(al.piecewise, options.piecewise);
   if (GetParam().geometric) EXPECT_NEAR(al.boneAxisWindow, kPi / 4, 1e-15);
-  // Only the first attempt (as merged, R⊥ near R_pat or piece-wise) has no failures before it.
-  const bool firstAttempt = !al.layout && (options.piecewise || std::abs(al.boneAxisWindow - kPi / 4) < 1e-15);
+  EXPECT_EQ(al.childTwist, GetParam().childTwist);
+  // Only the first attempt (as merged, R⊥ near R_pat or piece-wise without the child twist) has
+  // no failures before it.
+  const bool firstAttempt =
+      !al.layout && !al.childTwist && (options.piecewise || std::abs(al.boneAxisWindow - kPi / 4) < 1e-15);
   EXPECT_EQ(al.failedAttempts.empty(), firstAttempt);
   for (const std::string& why : al.failedAttempts) EXPECT_FALSE(why.empty());
   expectAlignmentInvariants(al);
@@ -651,6 +656,7 @@ INSTANTIATE_TEST_SUITE_P(Corpus, AlignPairingFile,
                                            PairingCase{"cesium_man-biped", true}, PairingCase{"quadruped-hexapod", true},
                                            PairingCase{"alpaca-horse", true}, PairingCase{"quadruped-fox", true},
                                            PairingCase{"horse-deer", true}, PairingCase{"deer-husky", true},
+                                           PairingCase{"fox-husky", true},
                                            // suggest-pairs' pairings
                                            PairingCase{"fox-husky", false, true}, PairingCase{"fox-cesium_man", false, true},
                                            PairingCase{"horse-deer", false, true},
@@ -660,7 +666,9 @@ INSTANTIATE_TEST_SUITE_P(Corpus, AlignPairingFile,
                                            PairingCase{"quadruped-hexapod", false, true},
                                            PairingCase{"horse-deer", true, true}, PairingCase{"alpaca-horse", true, true},
                                            PairingCase{"deer-husky", true, true}, PairingCase{"cesium_man-biped", true, true},
-                                           PairingCase{"quadruped-fox", true, true}),
+                                           PairingCase{"quadruped-fox", true, true}, PairingCase{"fox-husky", true, true},
+                                           PairingCase{"fox-cesium_man", true, false, false, true},
+                                           PairingCase{"fox-cesium_man", true, true, false, true}),
                          [](const ::testing::TestParamInfo<PairingCase>& info) {
                            std::string n = info.param.name;
                            std::replace(n.begin(), n.end(), '-', '_');

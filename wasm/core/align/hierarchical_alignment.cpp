@@ -15,6 +15,7 @@
 #include "align/edge_refinement.h"
 #include "align/loop_correspondence.h"
 #include "align/loop_separation.h"
+#include "align/piecewise_roll.h"
 #include "common/error.h"
 #include "sphere/sphere_check.h"
 #include "sphere/sphere_metrics.h"
@@ -271,6 +272,7 @@ void alignMerged(Alignment& out, const AlignOptions& options, const ProgressFn& 
   const int P = static_cast<int>(major.pairs.size());
   out.layout = options.layout;
   out.untwisted = options.layout && options.untwist;
+  out.childTwist = options.piecewise && options.childTwist;
   std::vector<std::vector<int>> children;
   const std::vector<int> order = topDown(major, children);
   auto segmentOf = [&](int pair, int side) { return side == 0 ? major.pairs[pair].segmentA : major.pairs[pair].segmentB; };
@@ -336,10 +338,17 @@ void alignMerged(Alignment& out, const AlignOptions& options, const ProgressFn& 
     const std::vector<Vec3> partnerB = positions(pp.b.aligned.sphere, onParentB, Mat3::Identity());  // (settled)
     Mat3 r;
     if (options.piecewise) {
-      std::vector<Vec3> fa{a}, fb{b};
-      fa.insert(fa.end(), childA.begin(), childA.end());
-      fb.insert(fb.end(), childB.begin(), childB.end());
-      r = rootRotation(fa, fb, options.rootRotation).rotation;
+      // The pair on its own: axis onto axis, turned about it by its children and its two
+      // segments' surfaces (piecewise_roll.h).
+      r = piecewiseRoll(A, B, out.placement.rotation, minimalRotation(b, a), a, childA, childB).rotation;
+      if (options.childTwist) {
+        // Where the parent sphere has the loops: the turn of B's loop that Eq. 6.5's loop term
+        // alone chooses, over the whole circle.
+        const std::vector<Vec3> loopB = positions(B.sphere, B.parentLoop, r);
+        BoneAxisOptions loopsOnly = options.boneAxis;
+        loopsOnly.alpha = 1, loopsOnly.beta = 0, loopsOnly.window = std::numbers::pi;
+        ap.childTwist = boneAxisRotation({a, loopA, partnerA, loopB, partnerB, {}, {}}, loopsOnly).angle;
+      }
     } else {
       const Mat3 pat = A.frame.transpose() * out.placement.rotation * B.frame;  // R_pat
       const Mat3 toAxis = minimalRotation(pat * b, a) * pat;
@@ -381,9 +390,11 @@ void alignMerged(Alignment& out, const AlignOptions& options, const ProgressFn& 
       onParent[side] = loopOnParent(*child[side], *above[side], above[side]->shieldOf(segmentOf(p, side)));
     }
     const Vec3 axis = (axisA[p] + ap.b.rotation * boneAxis(ap.b.merged.sphere)).normalized();
+    // (With a child twist, B's loop is matched to A's as the parent sphere has them.)
+    const Mat3 matched = Eigen::AngleAxisd(ap.childTwist, axis).toRotationMatrix();
     const std::vector<CommonLoopVertex> common =
         mergeLoops(axis, positions(child[0]->sphere, loop[0], Mat3::Identity()),
-                   positions(child[1]->sphere, loop[1], Mat3::Identity()), options.boundary);
+                   positions(child[1]->sphere, loop[1], matched), options.boundary);
 
     // Each common vertex's two sides on the child sphere (level 0) and the parent sphere (level
     // 1), from the positions before any insertion.
@@ -399,7 +410,9 @@ void alignMerged(Alignment& out, const AlignOptions& options, const ProgressFn& 
     }
     const int halfway = static_cast<int>(halfways.size());  // this boundary's: + level
     parentHalfway[p] = halfway + 1;
-    halfways.emplace_back(side[0][0], side[0][1]);
+    // A twisted loop turns about the axis on the child sphere, staying on its circle.
+    if (ap.childTwist != 0) halfways.emplace_back(side[0][0], side[0][1], Vec3(-axis), Vec3(-axis));
+    else halfways.emplace_back(side[0][0], side[0][1]);
     halfways.emplace_back(side[1][0], side[1][1], above[0]->sphere[above[0]->shieldOf(segmentOf(p, 0)).representative],
                           above[1]->sphere[above[1]->shieldOf(segmentOf(p, 1)).representative]);
     std::vector<Vec3> target[2];
@@ -619,10 +632,11 @@ Alignment alignCharacters(const SphereParameterization& pa, const SphereParamete
   const auto started = std::chrono::steady_clock::now();
   Alignment merged = mergeBoth(pa, pb, major, options, progress);
   merged.placement = placement;
-  auto align = [&](bool layout, bool untwist, double window) {
+  auto align = [&](bool layout, bool untwist, double window, bool childTwist) {
     AlignOptions o = options;
     o.layout = layout;
     o.untwist = untwist;
+    o.childTwist = childTwist;
     o.boneAxis.window = window;
     Alignment out = merged;
     out.boneAxisWindow = window;
@@ -642,26 +656,32 @@ Alignment alignCharacters(const SphereParameterization& pa, const SphereParamete
   //     cannot be reached without a fold;
   //  4. as 3, with the shields laid out first (the built-in biped↔quadruped by roots and heads
   //     goes through without it and, in the browser's build, not with it).
-  // The piece-wise baseline searches no angle: it makes 1 and 4 only.
+  // The piece-wise baseline searches no angle: it makes 1 and 4 only, and then both again with
+  // the children's spheres taking the twist (AlignOptions::childTwist).
   const double circle = std::numbers::pi;
   struct Attempt {
     bool layout, untwist;
     double window;
+    bool childTwist = false;
   };
   std::vector<Attempt> attempts = {{false, false, options.boneAxis.window}};
   const bool windowed = !options.piecewise && options.boneAxis.window < circle;
   if (windowed && options.layout && options.untwist) attempts.push_back({true, true, options.boneAxis.window});
   if (windowed) attempts.push_back({false, false, circle});
   if (options.layout) attempts.push_back({true, false, options.piecewise ? options.boneAxis.window : circle});
+  if (options.piecewise) {
+    attempts.push_back({false, false, options.boneAxis.window, true});
+    if (options.layout) attempts.push_back({true, false, options.boneAxis.window, true});
+  }
   std::exception_ptr first;
   std::vector<std::string> failed;
   auto record = [&](const std::exception& e) {
     if (!first) first = std::current_exception();
     failed.push_back(e.what());
   };
-  for (const auto& [layout, untwist, window] : attempts) {
+  for (const auto& [layout, untwist, window, childTwist] : attempts) {
     try {
-      Alignment out = align(layout, untwist, window);
+      Alignment out = align(layout, untwist, window, childTwist);
       out.failedAttempts = std::move(failed);
       return out;
     } catch (const InvariantError& e) {

@@ -17,8 +17,9 @@
 //    (bone_axis_rotation.h) against the parent spheres as already aligned, within
 //    BoneAxisOptions::window of R_pat.
 //  - Piece-wise baseline (the reference's comparison, after Chen et al.): every pair on its own,
-//    by Eq. 6.1 over its own features — its bone axis and its paired children's representative
-//    vertices — with no R⊥ and no parent-space term.
+//    B's bone axis onto A's, turned about it by its own features — its paired children's
+//    representative vertices and the two segments' surfaces (piecewise_roll.h) — with no R⊥ and
+//    no parent-space term.
 // Before the rigid alignment, each side's shields are
 // laid out on its major spheres
 // (shield_layout.h): shrunk about their representative copies and dragged to the geometric
@@ -95,6 +96,12 @@ struct AlignOptions {
   /// geometric directions, where the 3D loop carried onto the sphere is meaningful.
   bool untwist = true;
   ShieldUntwistOptions shieldUntwist{.root = true};
+  /// The piece-wise baseline only: each boundary's common loop follows the parent sphere — A's
+  /// and B's loops there matched by the turn that Eq. 6.5's loop term alone chooses — and the
+  /// child sphere takes the twist between that and its own turn (AlignedPair::childTwist) — when
+  /// the alignment without it fails. Without it, the parent sphere's loops must turn by that
+  /// twist about their own centres, between shields that can lie a hair apart.
+  bool childTwist = false;
   /// Throws InputError naming the first option out of range.
   void validate() const;
 };
@@ -129,6 +136,9 @@ struct AlignedPair {
   /// Its parent boundary's loop on the parent's spheres: the share of the blended loop's radii it
   /// was shrunk to (1: not; AlignOptions::loopShrinkFloor).
   double shieldShrink = 1;
+  /// With AlignOptions::childTwist: how far its common loop is turned on this pair's child sphere
+  /// (rad, about the bone axis) from where the two sides' own turns put it; 0 otherwise.
+  double childTwist = 0;
   double boundaryGap = 0;        // rad, over this pair's parent boundary on both spheres
   bool boundaryOrderKept = true;
 };
@@ -138,6 +148,7 @@ struct Alignment {
   Similarity placement;  // B's bind space into A's, as given (R_pat's R; the morph places B by it)
   bool layout = false;  // whether the shields were laid out (only when the alignment without failed)
   bool untwisted = false;  // whether they were also untwisted (AlignOptions::untwist)
+  bool childTwist = false;  // whether the children's spheres took the twist (AlignOptions::childTwist)
   /// Why each attempt before the one that went through failed, in order (alignCharacters).
   std::vector<std::string> failedAttempts;
   /// R⊥'s search window about R_pat that went through (rad; π: the whole circle, when the

@@ -73,6 +73,7 @@ nlohmann::json morphToJson(const Morph& m, const Alignment& alignment) {
   j["bone_axis_window"] = alignment.boneAxisWindow;
   j["shield_layout"] = alignment.layout;
   j["shield_untwist"] = alignment.untwisted;
+  j["child_twist"] = alignment.childTwist;
   j["failed_attempts"] = alignment.failedAttempts;
   return j;
 }
