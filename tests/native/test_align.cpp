@@ -478,7 +478,18 @@ TEST(AlignPiecewiseRoll, RecoversAKnownRollFromTheSurfaces) {
     const Mat3 g = sm::surfaceOverSphere(a), across = g * (Mat3::Identity() - axis * axis.transpose());
     EXPECT_NEAR(r.surfaceStrength, across.squaredNorm() / g.squaredNorm(), 1e-12);
     EXPECT_GT(r.surfaceStrength, 0.2);  // 0.297: the ellipsoid is longest near the axis
-    EXPECT_NEAR(r.angle, r.surfaceAngle, 1e-15);
+    // A child off the axis that wants another turn: the two terms add as (cos, sin) vectors, the
+    // child weighted by its distances from the axis (1 and sin 60° here), the surfaces by their
+    // strength, about the surfaces' turn found above.
+    const Vec3 childA = turn(0.4, axis) * axis.unitOrthogonal();
+    const Vec3 tilted = (0.5 * axis + std::sin(deg(60)) * axis.unitOrthogonal()).normalized();
+    const Vec3 childB = sm::minimalRotation(tilt * axis, axis).transpose() * turn(-1.1, axis) * tilted;
+    const std::vector<Vec3> ca = {childA}, cb = {childB};
+    const sm::PiecewiseRoll both =
+        sm::piecewiseRoll(a, b, s, sm::minimalRotation(tilt * axis, axis), axis, ca, cb);
+    const double w = std::sin(deg(60)), st = r.surfaceStrength, t = r.angle;
+    EXPECT_NEAR(both.angle, std::atan2(st * std::sin(t) + w * std::sin(1.5), st * std::cos(t) + w * std::cos(1.5)), 1e-12)
+        << psi;
   }
 }
 

@@ -539,7 +539,8 @@ namespace {
 // The hand-made pairings of tests/pairs (issue 5, item 7; the corpus's characters are skipped
 // without it): item 4's invariants after merging and after alignment. Quadruped–hexapod's
 // hierarchical run is BuiltinQuadrupedAndHexapodByTheirFullPairingFile above. Quadruped–hexapod's
-// suggested pairing piece-wise aligns (332 s measured) but is left out for time. Fox–cesium_man
+// suggested pairing piece-wise aligns (283 s measured, on its layout attempt) but is left out for
+// time. Fox–cesium_man
 // piece-wise goes through only with the child twist (AlignOptions::childTwist), after two failed
 // attempts: 292 s and 257 s on the command line, the corpus's slowest.
 struct PairingCase {
@@ -582,6 +583,7 @@ TEST_P(AlignPairingFile, KeepsTheInvariants) {
   EXPECT_EQ(al.piecewise, options.piecewise);
   if (GetParam().geometric) EXPECT_NEAR(al.boneAxisWindow, kPi / 4, 1e-15);
   EXPECT_EQ(al.childTwist, GetParam().childTwist);
+  if (GetParam().childTwist) EXPECT_FALSE(al.layout);  // the twist's own attempt, before the layout's: measured so
   // Only the first attempt (as merged, R⊥ near R_pat or piece-wise without the child twist) has
   // no failures before it.
   const bool firstAttempt =
@@ -596,7 +598,8 @@ TEST_P(AlignPairingFile, KeepsTheInvariants) {
 // Issue 6, item 5 on cesium_man↔biped by its hand pairing (corpus): two rigs with different bone
 // rolls. With R⊥ started from R_pat (the dress poses, B placed in A's frame) and kept near it, the
 // geometric attempt goes through and the morph distorts less (Eq. 7.3 at u = ½) than the
-// piece-wise baseline's (measured unsimplified: 0.385 against 0.514).
+// piece-wise baseline's (measured unsimplified: 0.3757 against 0.3904; before the piece-wise
+// turn came from the surfaces, piecewise_roll.h, 0.385 against 0.514).
 TEST(AlignCharacters, CesiumManToBipedHierarchicalMorphDistortsLessThanPiecewise) {
   const std::optional<sm::Character> a = smtest::characterByStem("cesium_man"), b = smtest::characterByStem("biped");
   SM_REQUIRE_CORPUS(std::string(a ? "present" : ""));

@@ -82,7 +82,9 @@ std::vector<int> topDown(const MajorPairs& major, std::vector<std::vector<int>>&
 // targets, reached half way as §6.2.2 says: weight w = ½ of the way from A's side to B's), as a
 // family in w: w = 0 is A's loop, w = 1 B's.
 //  - Child sphere: both loops lie on the bone axis's circle and nearly coincide, so a common
-//    vertex goes to the point at w between its own two positions.
+//    vertex goes to the point at w between its own two positions — except with a child twist
+//    (AlignOptions::childTwist), where B's loop is matched to A's turned about the axis: then the
+//    blend is polar about the cap, along the circle.
 //  - Parent sphere: the two loops can be apart and turned against each other about their
 //    shields, and per-vertex points between them then cut across the loop, so that the target
 //    loop crosses itself (measured on horse↔deer's root). There the blend is polar about the
@@ -669,7 +671,7 @@ Alignment alignCharacters(const SphereParameterization& pa, const SphereParamete
   if (windowed && options.layout && options.untwist) attempts.push_back({true, true, options.boneAxis.window});
   if (windowed) attempts.push_back({false, false, circle});
   if (options.layout) attempts.push_back({true, false, options.piecewise ? options.boneAxis.window : circle});
-  if (options.piecewise) {
+  if (options.piecewise && options.childTwist) {
     attempts.push_back({false, false, options.boneAxis.window, true});
     if (options.layout) attempts.push_back({true, false, options.boneAxis.window, true});
   }

@@ -97,11 +97,12 @@ struct AlignOptions {
   bool untwist = true;
   ShieldUntwistOptions shieldUntwist{.root = true};
   /// The piece-wise baseline only: each boundary's common loop follows the parent sphere — A's
-  /// and B's loops there matched by the turn that Eq. 6.5's loop term alone chooses — and the
-  /// child sphere takes the twist between that and its own turn (AlignedPair::childTwist) — when
-  /// the alignment without it fails. Without it, the parent sphere's loops must turn by that
-  /// twist about their own centres, between shields that can lie a hair apart.
-  bool childTwist = false;
+  /// and B's loops there matched by the turn that Eq. 6.5's loop term alone chooses, over the
+  /// whole circle — and the child sphere takes the twist between that and its own turn
+  /// (AlignedPair::childTwist) — when the alignment without it fails (Alignment::childTwist says
+  /// which went through). Without it, the parent sphere's loops must turn by that twist about
+  /// their own centres, between shields that can lie a hair apart.
+  bool childTwist = true;
   /// Throws InputError naming the first option out of range.
   void validate() const;
 };
@@ -136,8 +137,9 @@ struct AlignedPair {
   /// Its parent boundary's loop on the parent's spheres: the share of the blended loop's radii it
   /// was shrunk to (1: not; AlignOptions::loopShrinkFloor).
   double shieldShrink = 1;
-  /// With AlignOptions::childTwist: how far its common loop is turned on this pair's child sphere
-  /// (rad, about the bone axis) from where the two sides' own turns put it; 0 otherwise.
+  /// With the child twist (Alignment::childTwist): the turn of B's parent loop, about the bone
+  /// axis on this pair's child sphere, that matches it to A's as the parent sphere has them (rad;
+  /// each side's loop then moves half of it); 0 otherwise.
   double childTwist = 0;
   double boundaryGap = 0;        // rad, over this pair's parent boundary on both spheres
   bool boundaryOrderKept = true;

@@ -38,7 +38,7 @@ namespace sm {
 
 struct PiecewiseRoll {
   Mat3 rotation = Mat3::Identity();  // R_a(φ)·R0: B's sphere into A's frame
-  double angle = 0;                  // φ (rad, in (−π, π]), right-handed about the axis
+  double angle = 0;                  // φ (rad, in [−π, π]), right-handed about the axis
   /// How firmly the surfaces alone fix φ: √(c² + s²) of their term over |G_A|·|G_B|, in [0, 1]
   /// (for matching fits, the share of them across the axis); 0 when a side has no own triangle.
   double surfaceStrength = 0;
