@@ -343,14 +343,6 @@ void alignMerged(Alignment& out, const AlignOptions& options, const ProgressFn& 
       // The pair on its own: axis onto axis, turned about it by its children and its two
       // segments' surfaces (piecewise_roll.h).
       r = piecewiseRoll(A, B, out.placement.rotation, minimalRotation(b, a), a, childA, childB).rotation;
-      if (options.childTwist) {
-        // Where the parent sphere has the loops: the turn of B's loop that Eq. 6.5's loop term
-        // alone chooses, over the whole circle.
-        const std::vector<Vec3> loopB = positions(B.sphere, B.parentLoop, r);
-        BoneAxisOptions loopsOnly = options.boneAxis;
-        loopsOnly.alpha = 1, loopsOnly.beta = 0, loopsOnly.window = std::numbers::pi;
-        ap.childTwist = boneAxisRotation({a, loopA, partnerA, loopB, partnerB, {}, {}}, loopsOnly).angle;
-      }
     } else {
       const Mat3 pat = A.frame.transpose() * out.placement.rotation * B.frame;  // R_pat
       const Mat3 toAxis = minimalRotation(pat * b, a) * pat;
@@ -369,6 +361,13 @@ void alignMerged(Alignment& out, const AlignOptions& options, const ProgressFn& 
     std::vector<Vec3> turnedB;
     for (const Vec3& c : childB) turnedB.push_back(r * c);
     ap.cost = BoneAxisCost({a, loopA, partnerA, loopB, partnerB, childA, turnedB}, options.boneAxis)(0);
+    if (options.piecewise && options.childTwist) {
+      // Where the parent sphere has the loops: the turn of B's loop that Eq. 6.5's loop term
+      // alone chooses, over the whole circle.
+      BoneAxisOptions loopsOnly = options.boneAxis;
+      loopsOnly.alpha = 1, loopsOnly.beta = 0, loopsOnly.window = std::numbers::pi;
+      ap.childTwist = boneAxisRotation({a, loopA, partnerA, loopB, partnerB, {}, {}}, loopsOnly).angle;
+    }
     settle(p);
   }
 

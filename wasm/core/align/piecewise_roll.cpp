@@ -32,12 +32,10 @@ PiecewiseRoll piecewiseRoll(const SegmentSphere& a, const SegmentSphere& b, cons
   PiecewiseRoll out;
   // The surfaces: ⟨G_A, K·R_a(φ)ᵀ⟩ with K = S·G_B·R0ᵀ and R_a(φ)ᵀ = cos φ (I − a aᵀ) − sin φ [a]× + a aᵀ.
   const Mat3 ga = surfaceOverSphere(a), k = surfaceOverSphere(b, placementRotation) * r0.transpose();
-  Mat3 cross;
-  cross << 0, -axis.z(), axis.y(), axis.z(), 0, -axis.x(), -axis.y(), axis.x(), 0;
   double c = 0, s = 0;
   if (const double largest = ga.norm() * k.norm(); largest > 0) {
     c = (ga.array() * (k * (Mat3::Identity() - axis * axis.transpose())).array()).sum() / largest;
-    s = -(ga.array() * (k * cross).array()).sum() / largest;
+    s = -(ga.array() * (k * crossMatrix(axis)).array()).sum() / largest;
     out.surfaceStrength = std::hypot(c, s);
     out.surfaceAngle = std::atan2(s, c);
   }

@@ -40,6 +40,13 @@ inline Vec3 transformPoint(const Mat4& m, const Vec3& p) {
 /// An angle difference reduced to [−π, π]: the nearest multiple of 2π taken off (std::remainder).
 inline double wrapSigned(double x) { return std::remainder(x, 2 * std::numbers::pi); }
 
+/// [v]×, the matrix of the cross product with v: crossMatrix(v) · x = v × x.
+inline Mat3 crossMatrix(const Vec3& v) {
+  Mat3 m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
 /// The smallest rotation taking unit vector `from` onto unit vector `to` (a half turn about an
 /// axis orthogonal to both when they are antipodal).
 Mat3 minimalRotation(const Vec3& from, const Vec3& to);

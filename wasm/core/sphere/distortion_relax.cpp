@@ -96,12 +96,6 @@ Term makeTerm(const Rest& rest, double s, double lambda, int k, const Vec3& p, c
 using Vec9 = Eigen::Matrix<double, 9, 1>;
 using Mat9 = Eigen::Matrix<double, 9, 9>;
 
-Eigen::Matrix3d crossMatrix(const Vec3& v) {
-  Eigen::Matrix3d m;
-  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return m;
-}
-
 // E of one triangle with its gradient and Hessian in its three corners' coordinates (R⁹, corner
 // k at rows 3k…3k+2). False (and nothing set) where E is +inf.
 //  - MIPS: J = Σ_k x_k·C_k (C_k the rows of the rest edges' inverse, corner 0 taking minus their
