@@ -40,9 +40,11 @@ struct SimplifyOptions {
   bool keepMorphUnfolded = true;
   int repairSweeps = 4;  // >= 0
   /// How far a repair flip may move the surface (the distance between the quad's two diagonals),
-  /// of the diagonal, in (0, maxError]: on top of what the collapses moved it, so a small part of
-  /// the budget (with all of it, the default pair's sides ended 0.21 % off).
-  double maxFlipError = 0.0002;
+  /// of the diagonal, in (0, maxError]: on top of what the collapses moved it, so a part of the
+  /// budget (with all of it, the default pair's sides ended 0.21 % off). On the default pair:
+  /// 0.0002 left 3 857 triangles folding (104 repairs) and 0.0006 3 783 (177), both at Hausdorff
+  /// 0.098 % / 0.077 %; 0.001 took the B side to 0.17 %.
+  double maxFlipError = 0.0006;
   /// Throws InputError naming the first option out of range.
   void validate() const;
 };
