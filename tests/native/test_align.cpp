@@ -390,6 +390,42 @@ TEST(AlignBoneAxis, Eq65ByHand) {
   EXPECT_NEAR(sm::BoneAxisCost(noChildren)(kPi / 4), std::pow(1 + p, 0.8), 1e-15);  // the default: OnePlus
 }
 
+TEST(AlignBoneAxis, SurfaceTermByHand) {
+  // The surfaces' fit c·cos φ + s·sin φ with (c, s) = 0.6·(cos 1, sin 1): S(φ) = 1.2·(1 − cos(φ − 1)).
+  const sm::Vec2 fit = 0.6 * sm::Vec2(std::cos(1.0), std::sin(1.0));
+  sm::BoneAxisInput in;
+  in.axis = Z;
+  in.surface = fit;
+  sm::BoneAxisOptions off, on, product;
+  on.gamma = product.gamma = 0.5;
+  product.form = sm::Eq65Form::Product;
+  // γ = 0 (BoneAxisOptions' default): the surfaces are not a term, and there is nothing to align.
+  EXPECT_FALSE(sm::BoneAxisCost(in, off).hasSurface());
+  EXPECT_FALSE(sm::boneAxisRotation(in, off).determined);
+  const sm::BoneAxisCost c1(in, on), cp(in, product);
+  for (const double phi : {0.0, 1.0, -2.0, 3.0}) {
+    const double S = 1.2 * (1 - std::cos(phi - 1));
+    EXPECT_NEAR(c1.surfaceTerm(phi), S, 1e-15) << phi;
+    EXPECT_NEAR(c1(phi), std::pow(1 + S, 0.5), 1e-15) << phi;
+    EXPECT_NEAR(cp(phi), std::pow(S, 0.5), 1e-15) << phi;
+  }
+  // Alone, it turns to the surfaces' angle; with the child of Eq65ByHand (C = φ², its best at 0)
+  // the answer lies between the two, where (1 + C)^β·(1 + S)^γ is least.
+  const sm::BoneAxisRotation alone = sm::boneAxisRotation(in, on);
+  EXPECT_TRUE(alone.determined);
+  EXPECT_NEAR(alone.angle, 1.0, 1e-7);
+  const std::vector<Vec3> child = {X};
+  in.childA = child, in.childB = child;
+  const sm::BoneAxisRotation both = sm::boneAxisRotation(in, on);
+  EXPECT_GT(both.angle, 0.1);
+  EXPECT_LT(both.angle, 0.9);
+  const double h = 1e-6;
+  auto lnCost = [&](double phi) { return 0.2 * std::log1p(phi * phi) + 0.5 * std::log1p(1.2 * (1 - std::cos(phi - 1))); };
+  EXPECT_NEAR((lnCost(both.angle + h) - lnCost(both.angle - h)) / (2 * h), 0, 1e-5);
+  in.surface = sm::Vec2(NAN, 0);
+  EXPECT_THROW(sm::BoneAxisCost(in, on), sm::InputError);
+}
+
 TEST(AlignBoneAxis, FindsTheGlobalMinimumOnMessyLoops) {
   // Loops on a small circle with jittered angles and heights, partners not on one circle, children
   // at random: no exact answer, but nothing a fine scan finds may be better.

@@ -598,8 +598,9 @@ TEST_P(AlignPairingFile, KeepsTheInvariants) {
 // Issue 6, item 5 on cesium_man↔biped by its hand pairing (corpus): two rigs with different bone
 // rolls. With R⊥ started from R_pat (the dress poses, B placed in A's frame) and kept near it, the
 // geometric attempt goes through and the morph distorts less (Eq. 7.3 at u = ½) than the
-// piece-wise baseline's (measured unsimplified: 0.3757 against 0.3904; before the piece-wise
-// turn came from the surfaces, piecewise_roll.h, 0.385 against 0.514).
+// piece-wise baseline's (measured unsimplified: 0.3692 against 0.3904 with the surfaces in
+// Eq. 6.5, BoneAxisOptions::gamma, 0.3757 without; before the piece-wise turn came from the
+// surfaces, piecewise_roll.h, 0.385 against 0.514).
 TEST(AlignCharacters, CesiumManToBipedHierarchicalMorphDistortsLessThanPiecewise) {
   const std::optional<sm::Character> a = smtest::characterByStem("cesium_man"), b = smtest::characterByStem("biped");
   SM_REQUIRE_CORPUS(std::string(a ? "present" : ""));

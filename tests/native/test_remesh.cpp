@@ -222,7 +222,8 @@ TEST(CommonMesh, BuiltinBipedAndQuadrupedByRootsAndHeadsIsOneClosedMeshExactAtBo
     EXPECT_LE(sm::hausdorffDistance(*side, simple.triangles, mesh->positions, mesh->triangles),
               0.002 * sm::boundingBoxDiagonal(mesh->positions));
   // No collapse adds a triangle that folds in the morph, and the repair takes some away: fewer
-  // fold than when the folds are not looked at (measured: 6 811 against 7 678, 498 repairs).
+  // fold than when the folds are not looked at (measured: 3 783 against 4 029, 177 repairs; with
+  // Eq. 6.5 alone, before its surface term, 4 875 against 5 293).
   auto folding = [&](const sm::CommonMesh& m) {
     int n = 0;
     for (const auto& t : m.triangles) {

@@ -343,11 +343,12 @@ class Core {
     target.param = std::move(p);
     return json{{"ok", true}, {"param", j}}.dump();
   }
-  /// AlignOptions from {"alpha", "beta", "piecewise"} (each optional; other keys are left to the
+  /// AlignOptions from {"alpha", "beta", "gamma", "piecewise"} (each optional; other keys are left to the
   /// caller), validated.
   static sm::AlignOptions alignOptionsFrom(const json& j) {
     sm::AlignOptions options;
-    for (auto [key, target] : {std::pair{"alpha", &options.boneAxis.alpha}, std::pair{"beta", &options.boneAxis.beta}}) {
+    for (auto [key, target] : {std::pair{"alpha", &options.boneAxis.alpha}, std::pair{"beta", &options.boneAxis.beta},
+                               std::pair{"gamma", &options.boneAxis.gamma}}) {
       if (!j.contains(key)) continue;
       if (!j[key].is_number()) throw sm::InputError(std::string("align option ") + key + " must be a number");
       *target = j[key].get<double>();

@@ -6,11 +6,11 @@
 //   spheremorph check-pairs A B --pairs P.json
 //                                            validates a pairing against both segment trees
 //                                            (pairing/major_pairs.h); prints the major tree
-//   spheremorph align A B --pairs P.json [--alpha X] [--beta X] [--piecewise] [--json] [--spheres OUT.glb]
+//   spheremorph align A B --pairs P.json [--alpha X] [--beta X] [--gamma X] [--piecewise] [--json] [--spheres OUT.glb]
 //                                            stages 3–4: merges the spheres of unpaired joints and
 //                                            aligns every pair (Alg. 6, or piece-wise); JSON figures,
 //                                            OUT.glb with nodes A:<joint>, B:<joint>
-//   spheremorph morph A B --pairs P.json [-o OUT.glb] [--simplify] [--piecewise] [--alpha X] [--beta X] [--json]
+//   spheremorph morph A B --pairs P.json [-o OUT.glb] [--simplify] [--piecewise] [--alpha X] [--beta X] [--gamma X] [--json]
 //                                            stages 3–5: aligns, then the compatible remesh (the
 //                                            common mesh of both characters); JSON figures;
 //                                            OUT.glb: A's side, B's alongside (io/morph_glb.h)
@@ -60,7 +60,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: spheremorph inspect FILE [--json] | convert IN OUT.glb | suggest-pairs A B | "
-    "check-pairs A B --pairs P.json | align A B --pairs P.json [--alpha X] [--beta X] [--piecewise] [--json] [--spheres OUT.glb] | morph A B --pairs P.json [-o OUT.glb] [--simplify] [--piecewise] [--alpha X] [--beta X] [--json] | generate DIR | segment FILE [--json] [--glb OUT.glb] [--field dominant|sum] [--crease L] "
+    "check-pairs A B --pairs P.json | align A B --pairs P.json [--alpha X] [--beta X] [--gamma X] [--piecewise] [--json] [--spheres OUT.glb] | morph A B --pairs P.json [-o OUT.glb] [--simplify] [--piecewise] [--alpha X] [--beta X] [--gamma X] [--json] | generate DIR | segment FILE [--json] [--glb OUT.glb] [--field dominant|sum] [--crease L] "
     "[--smooth N] [--snap K] [--keep-share S] [--boundary mincut|levelset] [--epsilon E] [--cut-crease L] [--band N] [--crossing-radius R] | param FILE [--single-sphere] [--json] [--spheres OUT.glb] | "
     "bench [load|generate|segment|param] [FILE...]";
 
@@ -97,7 +97,7 @@ sm::Pairing readPairing(const std::string& file, const sm::Character& a, const s
   return sm::pairingFromJson(text, a.skeleton, b.skeleton);
 }
 
-// What `align` and `morph` share: A, B, --pairs P.json, --alpha X, --beta X, --piecewise, --json;
+// What `align` and `morph` share: A, B, --pairs P.json, --alpha X, --beta X, --gamma X, --piecewise, --json;
 // `own(i)` takes the command's own option at args[i] (advancing i past its value) or says no.
 struct AlignArguments {
   std::string files[2], pairsFile;
@@ -113,11 +113,12 @@ AlignArguments alignArguments(const std::vector<std::string>& args, const std::s
     else if (args[i] == "--json") x.json = true;
     else if (args[i] == "--piecewise") x.options.piecewise = true;
     else if (args[i] == "--alpha" && i + 1 < args.size()) x.options.boneAxis.alpha = numberArgument(args[i], args[i + 1]), ++i;
+    else if (args[i] == "--gamma" && i + 1 < args.size()) x.options.boneAxis.gamma = numberArgument(args[i], args[i + 1]), ++i;
     else if (args[i] == "--beta" && i + 1 < args.size()) x.options.boneAxis.beta = numberArgument(args[i], args[i + 1]), ++i;
     else if (own(i)) continue;
     else if (n < 2 && args[i].rfind("-", 0) != 0) x.files[n++] = args[i];
     else
-      throw UsageError(cmd + " takes A, B, --pairs P.json, --alpha X, --beta X, --piecewise, --json and " + ownUsage + " (" +
+      throw UsageError(cmd + " takes A, B, --pairs P.json, --alpha X, --beta X, --gamma X, --piecewise, --json and " + ownUsage + " (" +
                        std::string(kUsage) + ")");
   }
   if (n != 2 || x.pairsFile.empty()) throw UsageError(cmd + " needs A, B and --pairs P.json (" + std::string(kUsage) + ")");

@@ -69,6 +69,7 @@ nlohmann::json alignmentToJson(const Alignment& alignment, const AlignOptions& o
   }
   return {{"mode", alignment.piecewise ? "piecewise" : "hierarchical"},
           {"alpha", options.boneAxis.alpha},
+          {"gamma", options.boneAxis.gamma},
           {"beta", options.boneAxis.beta},
           {"eq65_form", options.boneAxis.form == Eq65Form::Product ? "product" : "one_plus"},
           {"shield_layout", alignment.layout},

@@ -14,7 +14,7 @@ void BoneAxisOptions::validate() const {
   auto require = [](bool ok, const char* what) {
     if (!ok) throw InputError(std::string("bone axis rotation option out of range: ") + what);
   };
-  require(alpha >= 0 && beta >= 0, "α and β must be >= 0");
+  require(alpha >= 0 && beta >= 0 && gamma >= 0, "α, β and γ must be >= 0");
   require(form == Eq65Form::Product || form == Eq65Form::OnePlus, "unknown Eq. 6.5 form");
   require(window > 0 && window <= std::numbers::pi, "the search window must be in (0, π]");
   require(scanSteps >= 8, "scan steps must be >= 8");
@@ -38,6 +38,8 @@ BoneAxisCost::BoneAxisCost(const BoneAxisInput& input, const BoneAxisOptions& op
   requireUnitVectors(input.childA, "childA", where);
   requireUnitVectors(input.childB, "childB", where);
   childA_.assign(input.childA.begin(), input.childA.end());
+  requireInput(input.surface.allFinite(), where, "the surfaces' fit is not finite");
+  surface_ = input.surface;
   for (const Vec3& v : input.childB) {
     const Vec3 along = v.dot(frame_.axis) * frame_.axis, across = v - along;
     childAlong_.push_back(along);
@@ -72,18 +74,24 @@ double BoneAxisCost::childTerm(double phi) const {
   return sum / static_cast<double>(childA_.size());
 }
 
+double BoneAxisCost::surfaceTerm(double phi) const {
+  if (!hasSurface()) return 0;
+  return std::max(0.0, 2 * (surface_.norm() - surface_.x() * std::cos(phi) - surface_.y() * std::sin(phi)));
+}
+
 double BoneAxisCost::operator()(double phi) const {
   const bool product = options_.form == Eq65Form::Product;
   double cost = 1;
   if (hasLoops_) cost *= std::pow((product ? 0 : 1) + parentTerm(phi), options_.alpha);
   if (hasChildren()) cost *= std::pow((product ? 0 : 1) + childTerm(phi), options_.beta);
-  return hasLoops_ || hasChildren() ? cost : 0;
+  if (hasSurface()) cost *= std::pow((product ? 0 : 1) + surfaceTerm(phi), options_.gamma);
+  return hasLoops_ || hasChildren() || hasSurface() ? cost : 0;
 }
 
 BoneAxisRotation boneAxisRotation(const BoneAxisInput& input, const BoneAxisOptions& options) {
   const BoneAxisCost cost(input, options);
   BoneAxisRotation out;
-  out.determined = cost.hasLoops() || cost.hasChildren();
+  out.determined = cost.hasLoops() || cost.hasChildren() || cost.hasSurface();
   if (!out.determined) return out;
 
   // The whole circle: scanSteps angles from 0 (−π and π are one). A window: from −window to

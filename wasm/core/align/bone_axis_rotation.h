@@ -27,6 +27,14 @@
 //                      sum, where Product weighs relative changes and a zero factor hides the other.
 // With no children (m = 0) the C factor is dropped; with no loops (p = q = 0), the P factor.
 //
+// A third factor, not in the reference, when γ > 0 and the caller gives the two segments' surfaces
+// (`surface`, piecewise_roll.h's fit of the bind positions over the spheres): S(φ) = 2(ρ − c·cos φ
+// − s·sin φ), ρ = √(c² + s²), the relative misfit of the surfaces' moments less its least value,
+// in [0, 4ρ]; (1 + S)^γ (OnePlus) or S^γ (Product). The loops and the children say where a
+// segment's boundary and its children's shields lie; the surface says which way on the sphere
+// leads which way on the limb, the feature the piece-wise baseline turns by. Without it, Eq. 6.5
+// lost to that baseline on ε at u = ½ on 4 of the 8 test pairs (hierarchical_alignment.h).
+//
 // Search: the cost at `scanSteps` angles evenly over [−window, window] (the whole circle when
 // window = π), then golden-section search between the neighbours of the best one, down to
 // `tolerance`. The cost is continuous in φ but has kinks
@@ -48,6 +56,7 @@ enum class Eq65Form : uint8_t { Product, OnePlus };
 struct BoneAxisOptions {
   double alpha = 0.8;        // Eq. 6.5 exponent of the parent-space term P, >= 0
   double beta = 0.2;         // Eq. 6.5 exponent of the child term C, >= 0
+  double gamma = 0;          // exponent of the surfaces' term S (BoneAxisInput::surface), >= 0
   /// OnePlus by default: with Product, a child term near zero hides the parent term, and R⊥ then
   /// left horse↔deer's loops turned by up to π against each other on their parent spheres, which
   /// no fold-free exact alignment could undo; OnePlus (the reference's own code) keeps both terms.
@@ -69,6 +78,9 @@ struct BoneAxisInput {
   Vec3 axis = Vec3::UnitZ();
   std::span<const Vec3> loopA, partnerA, loopB, partnerB;
   std::span<const Vec3> childA, childB;
+  /// The two segments' surfaces (piecewise_roll.h): their fit is c·cos φ + s·sin φ + const, and
+  /// S(φ) = 2(√(c² + s²) − c·cos φ − s·sin φ) ≥ 0 its misfit's part that turns with φ. (0, 0): none.
+  Vec2 surface = Vec2::Zero();
 };
 
 /// Eq. 6.5 as a function of φ, prepared once (loops sorted by angle, children split about the
@@ -85,6 +97,8 @@ class BoneAxisCost {
   /// P and C of Eq. 6.5 at φ (each 0 when its terms are absent).
   double parentTerm(double phi) const;
   double childTerm(double phi) const;
+  double surfaceTerm(double phi) const;
+  bool hasSurface() const { return options_.gamma > 0 && surface_.squaredNorm() > 0; }
 
   bool hasLoops() const { return hasLoops_; }
   bool hasChildren() const { return !childA_.empty(); }
@@ -96,6 +110,7 @@ class BoneAxisCost {
   bool hasLoops_ = false;
   PolarLoop loopA_, loopB_;
   std::vector<Vec3> childA_;
+  Vec2 surface_ = Vec2::Zero();
   std::vector<Vec3> childAlong_, childAcross_, childTurned_;  // childB = along + across; turned = axis × across
 };
 

@@ -349,8 +349,11 @@ void alignMerged(Alignment& out, const AlignOptions& options, const ProgressFn& 
       const std::vector<Vec3> loopB = positions(B.sphere, B.parentLoop, toAxis);
       std::vector<Vec3> turnedB;
       for (const Vec3& c : childB) turnedB.push_back(toAxis * c);
+      // The two segments' surfaces as a third term (BoneAxisOptions::gamma): the feature the
+      // piece-wise baseline turns by, here weighed against the parent loops and the children.
+      const Vec2 surface = surfaceFit(A, B, out.placement.rotation, toAxis, a);
       const BoneAxisRotation twist =
-          boneAxisRotation({a, loopA, partnerA, loopB, partnerB, childA, turnedB}, options.boneAxis);
+          boneAxisRotation({a, loopA, partnerA, loopB, partnerB, childA, turnedB, surface}, options.boneAxis);
       r = twist.rotation * toAxis;
       ap.boneAxisAngle = twist.angle;
       ap.boneAxisDetermined = twist.determined;
@@ -360,7 +363,9 @@ void alignMerged(Alignment& out, const AlignOptions& options, const ProgressFn& 
     const std::vector<Vec3> loopB = positions(B.sphere, B.parentLoop, r);
     std::vector<Vec3> turnedB;
     for (const Vec3& c : childB) turnedB.push_back(r * c);
-    ap.cost = BoneAxisCost({a, loopA, partnerA, loopB, partnerB, childA, turnedB}, options.boneAxis)(0);
+    ap.cost = BoneAxisCost({a, loopA, partnerA, loopB, partnerB, childA, turnedB,
+                            surfaceFit(A, B, out.placement.rotation, r, a)},
+                           options.boneAxis)(0);
     if (options.piecewise && options.childTwist) {
       // Where the parent sphere has the loops: the turn of B's loop that Eq. 6.5's loop term
       // alone chooses, over the whole circle.

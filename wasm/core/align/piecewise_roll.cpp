@@ -26,19 +26,23 @@ Mat3 surfaceOverSphere(const SegmentSphere& s, const Mat3& bind) {
   return xp - (c / total) * p.transpose();  // Σ w (x − c) pᵀ
 }
 
+Vec2 surfaceFit(const SegmentSphere& a, const SegmentSphere& b, const Mat3& placementRotation, const Mat3& r0,
+                const Vec3& axis) {
+  // ⟨G_A, K·R_a(φ)ᵀ⟩ with K = S·G_B·R0ᵀ and R_a(φ)ᵀ = cos φ (I − a aᵀ) − sin φ [a]× + a aᵀ.
+  const Mat3 ga = surfaceOverSphere(a), k = surfaceOverSphere(b, placementRotation) * r0.transpose();
+  const double largest = ga.norm() * k.norm();
+  if (!(largest > 0)) return Vec2::Zero();
+  return Vec2((ga.array() * (k * (Mat3::Identity() - axis * axis.transpose())).array()).sum() / largest,
+              -(ga.array() * (k * crossMatrix(axis)).array()).sum() / largest);
+}
+
 PiecewiseRoll piecewiseRoll(const SegmentSphere& a, const SegmentSphere& b, const Mat3& placementRotation,
                             const Mat3& r0, const Vec3& axis, std::span<const Vec3> childA, std::span<const Vec3> childB) {
   if (childA.size() != childB.size()) throw InputError("piece-wise roll: the two sides have different numbers of children");
   PiecewiseRoll out;
-  // The surfaces: ⟨G_A, K·R_a(φ)ᵀ⟩ with K = S·G_B·R0ᵀ and R_a(φ)ᵀ = cos φ (I − a aᵀ) − sin φ [a]× + a aᵀ.
-  const Mat3 ga = surfaceOverSphere(a), k = surfaceOverSphere(b, placementRotation) * r0.transpose();
-  double c = 0, s = 0;
-  if (const double largest = ga.norm() * k.norm(); largest > 0) {
-    c = (ga.array() * (k * (Mat3::Identity() - axis * axis.transpose())).array()).sum() / largest;
-    s = -(ga.array() * (k * crossMatrix(axis)).array()).sum() / largest;
-    out.surfaceStrength = std::hypot(c, s);
-    out.surfaceAngle = std::atan2(s, c);
-  }
+  const Vec2 fit = surfaceFit(a, b, placementRotation, r0, axis);
+  double c = fit.x(), s = fit.y();
+  if (c != 0 || s != 0) out.surfaceStrength = std::hypot(c, s), out.surfaceAngle = std::atan2(s, c);
   // The children: |a − R b|² = const − 2·|a⊥|·|b⊥|·cos(φ − φ_k), φ_k turning b⊥ onto a⊥.
   for (std::size_t j = 0; j < childA.size(); ++j) {
     const Vec3 turned = r0 * childB[j];
