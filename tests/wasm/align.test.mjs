@@ -65,6 +65,9 @@ test('a pairing stages 3–4 refuse and bad options answer ok: false with the re
   const badAlpha = align(shared, [['Hips', 'Hips']], { alpha: -1 });
   assert.equal(badAlpha.ok, false);
   assert.match(badAlpha.error, /α and β must be >= 0/, badAlpha.error);
+  const badGamma = align(shared, [['Hips', 'Hips']], { gamma: -1 });
+  assert.equal(badGamma.ok, false);
+  assert.match(badGamma.error, /γ must be >= 0/, badGamma.error);
   const badType = align(shared, [['Hips', 'Hips']], { piecewise: 'yes' });
   assert.equal(badType.ok, false);
   assert.match(badType.error, /piecewise/);

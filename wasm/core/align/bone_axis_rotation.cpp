@@ -14,7 +14,8 @@ void BoneAxisOptions::validate() const {
   auto require = [](bool ok, const char* what) {
     if (!ok) throw InputError(std::string("bone axis rotation option out of range: ") + what);
   };
-  require(alpha >= 0 && beta >= 0 && gamma >= 0, "α, β and γ must be >= 0");
+  require(alpha >= 0 && beta >= 0, "α and β must be >= 0");
+  require(gamma >= 0, "γ must be >= 0");
   require(form == Eq65Form::Product || form == Eq65Form::OnePlus, "unknown Eq. 6.5 form");
   require(window > 0 && window <= std::numbers::pi, "the search window must be in (0, π]");
   require(scanSteps >= 8, "scan steps must be >= 8");
