@@ -508,7 +508,7 @@ TEST(AlignPiecewiseRoll, RecoversAKnownRollFromTheSurfaces) {
     sm::SegmentSphere b = a;
     for (Vec3& p : b.sphere) p = toB * p;
     for (Vec3& x : b.position) x = s.transpose() * x;
-    const sm::PiecewiseRoll r = sm::piecewiseRoll(a, b, s, sm::minimalRotation(tilt * axis, axis), axis, {}, {});
+    const sm::PiecewiseRoll r = sm::piecewiseRoll(sm::surfaceOverSphere(a), sm::surfaceOverSphere(b, s), sm::minimalRotation(tilt * axis, axis), axis, {}, {});
     EXPECT_LT(rotationGap(r.rotation, toB.transpose()), 1e-12) << psi;
     // Matching fits: the share of A's across the axis (|G P|² over |G|², P = I − a aᵀ).
     const Mat3 g = sm::surfaceOverSphere(a), across = g * (Mat3::Identity() - axis * axis.transpose());
@@ -522,7 +522,7 @@ TEST(AlignPiecewiseRoll, RecoversAKnownRollFromTheSurfaces) {
     const Vec3 childB = sm::minimalRotation(tilt * axis, axis).transpose() * turn(-1.1, axis) * tilted;
     const std::vector<Vec3> ca = {childA}, cb = {childB};
     const sm::PiecewiseRoll both =
-        sm::piecewiseRoll(a, b, s, sm::minimalRotation(tilt * axis, axis), axis, ca, cb);
+        sm::piecewiseRoll(sm::surfaceOverSphere(a), sm::surfaceOverSphere(b, s), sm::minimalRotation(tilt * axis, axis), axis, ca, cb);
     const double w = std::sin(deg(60)), st = r.surfaceStrength, t = r.angle;
     EXPECT_NEAR(both.angle, std::atan2(st * std::sin(t) + w * std::sin(1.5), st * std::cos(t) + w * std::cos(1.5)), 1e-12)
         << psi;
@@ -533,18 +533,17 @@ TEST(AlignPiecewiseRoll, RecoversAKnownRollFromTheSurfaces) {
 // the axis on the two sides (Eq. 6.1's chord form), so the turn is their weighted circular mean,
 // by hand; a child on the axis counts for nothing.
 TEST(AlignPiecewiseRoll, ChildrenByHand) {
-  const sm::SegmentSphere none;
   const Vec3 axis = Z;
   const Vec3 a1 = X, a2 = Vec3(0, std::sin(deg(30)), std::cos(deg(30)));
   const std::vector<Vec3> childA = {a1, a2, Z};
   const std::vector<Vec3> childB = {turn(-0.2, Z) * a1, turn(-1.0, Z) * a2, Z};
-  const sm::PiecewiseRoll r = sm::piecewiseRoll(none, none, Mat3::Identity(), Mat3::Identity(), axis, childA, childB);
+  const sm::PiecewiseRoll r = sm::piecewiseRoll(Mat3::Zero(), Mat3::Zero(), Mat3::Identity(), axis, childA, childB);
   EXPECT_NEAR(r.angle, std::atan2(std::sin(0.2) + 0.25 * std::sin(1.0), std::cos(0.2) + 0.25 * std::cos(1.0)), 1e-14);
   EXPECT_EQ(r.surfaceStrength, 0);
   EXPECT_LT(rotationGap(r.rotation, turn(r.angle, Z)), 1e-14);
   // Nothing fixes it: no turn.
-  EXPECT_EQ(sm::piecewiseRoll(none, none, Mat3::Identity(), Mat3::Identity(), axis, {}, {}).angle, 0);
-  EXPECT_THROW(sm::piecewiseRoll(none, none, Mat3::Identity(), Mat3::Identity(), axis, childA, {}), sm::InputError);
+  EXPECT_EQ(sm::piecewiseRoll(Mat3::Zero(), Mat3::Zero(), Mat3::Identity(), axis, {}, {}).angle, 0);
+  EXPECT_THROW(sm::piecewiseRoll(Mat3::Zero(), Mat3::Zero(), Mat3::Identity(), axis, childA, {}), sm::InputError);
 }
 
 // ---- Eq. 6.6 -------------------------------------------------------------------------------

@@ -113,8 +113,8 @@ AlignArguments alignArguments(const std::vector<std::string>& args, const std::s
     else if (args[i] == "--json") x.json = true;
     else if (args[i] == "--piecewise") x.options.piecewise = true;
     else if (args[i] == "--alpha" && i + 1 < args.size()) x.options.boneAxis.alpha = numberArgument(args[i], args[i + 1]), ++i;
-    else if (args[i] == "--gamma" && i + 1 < args.size()) x.options.boneAxis.gamma = numberArgument(args[i], args[i + 1]), ++i;
     else if (args[i] == "--beta" && i + 1 < args.size()) x.options.boneAxis.beta = numberArgument(args[i], args[i + 1]), ++i;
+    else if (args[i] == "--gamma" && i + 1 < args.size()) x.options.boneAxis.gamma = numberArgument(args[i], args[i + 1]), ++i;
     else if (own(i)) continue;
     else if (n < 2 && args[i].rfind("-", 0) != 0) x.files[n++] = args[i];
     else

@@ -69,8 +69,8 @@ nlohmann::json alignmentToJson(const Alignment& alignment, const AlignOptions& o
   }
   return {{"mode", alignment.piecewise ? "piecewise" : "hierarchical"},
           {"alpha", options.boneAxis.alpha},
-          {"gamma", options.boneAxis.gamma},
           {"beta", options.boneAxis.beta},
+          {"gamma", options.boneAxis.gamma},
           {"eq65_form", options.boneAxis.form == Eq65Form::Product ? "product" : "one_plus"},
           {"shield_layout", alignment.layout},
           {"shield_untwist", alignment.untwisted},

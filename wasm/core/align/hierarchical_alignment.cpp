@@ -338,11 +338,13 @@ void alignMerged(Alignment& out, const AlignOptions& options, const ProgressFn& 
     const std::vector<Vec3> loopA = positions(A.sphere, A.parentLoop, Mat3::Identity());
     const std::vector<Vec3> partnerA = positions(pp.a.aligned.sphere, onParentA, Mat3::Identity());
     const std::vector<Vec3> partnerB = positions(pp.b.aligned.sphere, onParentB, Mat3::Identity());  // (settled)
+    // The two segments' surfaces over their spheres (piecewise_roll.h), B's in A's bind space.
+    const Mat3 surfaceA = surfaceOverSphere(A), surfaceB = surfaceOverSphere(B, out.placement.rotation);
     Mat3 r;
     if (options.piecewise) {
       // The pair on its own: axis onto axis, turned about it by its children and its two
-      // segments' surfaces (piecewise_roll.h).
-      r = piecewiseRoll(A, B, out.placement.rotation, minimalRotation(b, a), a, childA, childB).rotation;
+      // segments' surfaces.
+      r = piecewiseRoll(surfaceA, surfaceB, minimalRotation(b, a), a, childA, childB).rotation;
     } else {
       const Mat3 pat = A.frame.transpose() * out.placement.rotation * B.frame;  // R_pat
       const Mat3 toAxis = minimalRotation(pat * b, a) * pat;
@@ -351,7 +353,7 @@ void alignMerged(Alignment& out, const AlignOptions& options, const ProgressFn& 
       for (const Vec3& c : childB) turnedB.push_back(toAxis * c);
       // The two segments' surfaces as a third term (BoneAxisOptions::gamma): the feature the
       // piece-wise baseline turns by, here weighed against the parent loops and the children.
-      const Vec2 surface = surfaceFit(A, B, out.placement.rotation, toAxis, a);
+      const Vec2 surface = surfaceFit(surfaceA, surfaceB, toAxis, a);
       const BoneAxisRotation twist =
           boneAxisRotation({a, loopA, partnerA, loopB, partnerB, childA, turnedB, surface}, options.boneAxis);
       r = twist.rotation * toAxis;
@@ -363,8 +365,7 @@ void alignMerged(Alignment& out, const AlignOptions& options, const ProgressFn& 
     const std::vector<Vec3> loopB = positions(B.sphere, B.parentLoop, r);
     std::vector<Vec3> turnedB;
     for (const Vec3& c : childB) turnedB.push_back(r * c);
-    ap.cost = BoneAxisCost({a, loopA, partnerA, loopB, partnerB, childA, turnedB,
-                            surfaceFit(A, B, out.placement.rotation, r, a)},
+    ap.cost = BoneAxisCost({a, loopA, partnerA, loopB, partnerB, childA, turnedB, surfaceFit(surfaceA, surfaceB, r, a)},
                            options.boneAxis)(0);
     if (options.piecewise && options.childTwist) {
       // Where the parent sphere has the loops: the turn of B's loop that Eq. 6.5's loop term

@@ -131,8 +131,9 @@ struct AlignedSphere {
 
 struct AlignedPair {
   AlignedSphere a, b;
-  /// Eq. 6.5 at the rotation used (non-root pairs; also for the piece-wise baseline, where φ is
-  /// not searched), Eq. 6.1 (mean arc², rad²) for the root pair.
+  /// Eq. 6.5, with its surface term (BoneAxisOptions::gamma), at the rotation used (non-root
+  /// pairs; also for the piece-wise baseline, where φ is not searched), Eq. 6.1 (mean arc², rad²)
+  /// for the root pair.
   double cost = 0;
   double boneAxisAngle = 0;      // φ of R⊥ (rad); 0 for the root pair and the piece-wise baseline
   bool boneAxisDetermined = false;

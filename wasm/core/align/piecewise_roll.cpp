@@ -26,21 +26,20 @@ Mat3 surfaceOverSphere(const SegmentSphere& s, const Mat3& bind) {
   return xp - (c / total) * p.transpose();  // Σ w (x − c) pᵀ
 }
 
-Vec2 surfaceFit(const SegmentSphere& a, const SegmentSphere& b, const Mat3& placementRotation, const Mat3& r0,
-                const Vec3& axis) {
-  // ⟨G_A, K·R_a(φ)ᵀ⟩ with K = S·G_B·R0ᵀ and R_a(φ)ᵀ = cos φ (I − a aᵀ) − sin φ [a]× + a aᵀ.
-  const Mat3 ga = surfaceOverSphere(a), k = surfaceOverSphere(b, placementRotation) * r0.transpose();
-  const double largest = ga.norm() * k.norm();
+Vec2 surfaceFit(const Mat3& surfaceA, const Mat3& surfaceB, const Mat3& r0, const Vec3& axis) {
+  // ⟨G_A, K·R_a(φ)ᵀ⟩ with K = G_B·R0ᵀ and R_a(φ)ᵀ = cos φ (I − a aᵀ) − sin φ [a]× + a aᵀ.
+  const Mat3 k = surfaceB * r0.transpose();
+  const double largest = surfaceA.norm() * k.norm();
   if (!(largest > 0)) return Vec2::Zero();
-  return Vec2((ga.array() * (k * (Mat3::Identity() - axis * axis.transpose())).array()).sum() / largest,
-              -(ga.array() * (k * crossMatrix(axis)).array()).sum() / largest);
+  return Vec2((surfaceA.array() * (k * (Mat3::Identity() - axis * axis.transpose())).array()).sum() / largest,
+              -(surfaceA.array() * (k * crossMatrix(axis)).array()).sum() / largest);
 }
 
-PiecewiseRoll piecewiseRoll(const SegmentSphere& a, const SegmentSphere& b, const Mat3& placementRotation,
-                            const Mat3& r0, const Vec3& axis, std::span<const Vec3> childA, std::span<const Vec3> childB) {
+PiecewiseRoll piecewiseRoll(const Mat3& surfaceA, const Mat3& surfaceB, const Mat3& r0, const Vec3& axis,
+                            std::span<const Vec3> childA, std::span<const Vec3> childB) {
   if (childA.size() != childB.size()) throw InputError("piece-wise roll: the two sides have different numbers of children");
   PiecewiseRoll out;
-  const Vec2 fit = surfaceFit(a, b, placementRotation, r0, axis);
+  const Vec2 fit = surfaceFit(surfaceA, surfaceB, r0, axis);
   double c = fit.x(), s = fit.y();
   if (c != 0 || s != 0) out.surfaceStrength = std::hypot(c, s), out.surfaceAngle = std::atan2(s, c);
   // The children: |a − R b|² = const − 2·|a⊥|·|b⊥|·cos(φ − φ_k), φ_k turning b⊥ onto a⊥.

@@ -49,17 +49,18 @@ struct PiecewiseRoll {
 /// `bind` turns bind positions first (B's placement rotation). Cost: O(F).
 Mat3 surfaceOverSphere(const SegmentSphere& s, const Mat3& bind = Mat3::Identity());
 
-/// The surfaces' fit ⟨G_A, S·G_B·(R_a(φ)·r0)ᵀ⟩ / (|G_A|·|G_B|) = c·cos φ + s·sin φ + const, as
-/// (c, s): their term of the piece-wise roll, and of Eq. 6.5 in the hierarchical alignment
-/// (BoneAxisInput::surface). (0, 0) when a side has no own triangle. Cost: O(F_a + F_b).
-Vec2 surfaceFit(const SegmentSphere& a, const SegmentSphere& b, const Mat3& placementRotation, const Mat3& r0,
-                const Vec3& axis);
+/// The surfaces' fit ⟨G_A, G_B·(R_a(φ)·r0)ᵀ⟩ / (|G_A|·|G_B|) = c·cos φ + s·sin φ + const, as
+/// (c, s), for the moments `surfaceA` = G_A and `surfaceB` = G_B of surfaceOverSphere (B's taken
+/// with the placement's rotation): their term of the piece-wise roll, and of Eq. 6.5 in the
+/// hierarchical alignment (BoneAxisInput::surface). (0, 0) when either moment is 0 (a side
+/// without own triangles). Cost: O(1).
+Vec2 surfaceFit(const Mat3& surfaceA, const Mat3& surfaceB, const Mat3& r0, const Vec3& axis);
 
 /// The turn about `axis` (a unit vector in A's sphere frame) after `r0` (which takes B's bone axis
 /// onto it) that best matches B's pair features to A's, as above: `childA[k]` and `childB[k]` the
-/// k-th paired child's representative vertex on A's and on B's sphere (B's before r0), B's bind
-/// space taken into A's by `placementRotation`. Cost: O(F_a + F_b + m).
-PiecewiseRoll piecewiseRoll(const SegmentSphere& a, const SegmentSphere& b, const Mat3& placementRotation,
-                            const Mat3& r0, const Vec3& axis, std::span<const Vec3> childA, std::span<const Vec3> childB);
+/// k-th paired child's representative vertex on A's and on B's sphere (B's before r0); the
+/// surfaces by their moments, as surfaceFit takes them. Cost: O(m).
+PiecewiseRoll piecewiseRoll(const Mat3& surfaceA, const Mat3& surfaceB, const Mat3& r0, const Vec3& axis,
+                            std::span<const Vec3> childA, std::span<const Vec3> childB);
 
 }  // namespace sm
