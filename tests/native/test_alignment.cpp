@@ -540,9 +540,9 @@ namespace {
 // without it): item 4's invariants after merging and after alignment. Quadruped–hexapod's
 // hierarchical run is BuiltinQuadrupedAndHexapodByTheirFullPairingFile above. Quadruped–hexapod's
 // suggested pairing piece-wise aligns (283 s measured, on its layout attempt) but is left out for
-// time. Fox–cesium_man
-// piece-wise goes through only with the child twist (AlignOptions::childTwist), after two failed
-// attempts: 292 s and 257 s on the command line, the corpus's slowest.
+// time. Fox–cesium_man by its file goes through only with the child twist
+// (AlignOptions::childTwist): hierarchically after one failed attempt (143 s on the command line),
+// piece-wise after two (292 s and 257 s), the corpus's slowest.
 struct PairingCase {
   const char* name;
   bool piecewise;
@@ -550,7 +550,7 @@ struct PairingCase {
   /// R⊥ found near R_pat (the first attempts of alignCharacters, the limbs' twist following their
   /// 3D shape) rather than anywhere on the circle: measured so, and kept so.
   bool geometric = false;
-  /// Piece-wise: aligned only with the child twist (AlignOptions::childTwist); measured so.
+  /// Aligned only with the child twist (AlignOptions::childTwist); measured so.
   bool childTwist = false;
 };
 
@@ -653,7 +653,7 @@ TEST(AlignCharacters, CesiumManToBipedHierarchicalMorphDistortsLessThanPiecewise
 }
 
 INSTANTIATE_TEST_SUITE_P(Corpus, AlignPairingFile,
-                         ::testing::Values(PairingCase{"fox-husky", false}, PairingCase{"fox-cesium_man", false},
+                         ::testing::Values(PairingCase{"fox-husky", false}, PairingCase{"fox-cesium_man", false, false, true, true},
                                            PairingCase{"horse-deer", false}, PairingCase{"alpaca-horse", false, false, true},
                                            PairingCase{"deer-husky", false}, PairingCase{"cesium_man-biped", false, false, true},
                                            PairingCase{"quadruped-fox", false, false, true},

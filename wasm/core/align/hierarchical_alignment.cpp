@@ -274,7 +274,7 @@ void alignMerged(Alignment& out, const AlignOptions& options, const ProgressFn& 
   const int P = static_cast<int>(major.pairs.size());
   out.layout = options.layout;
   out.untwisted = options.layout && options.untwist;
-  out.childTwist = options.piecewise && options.childTwist;
+  out.childTwist = options.childTwist;
   std::vector<std::vector<int>> children;
   const std::vector<int> order = topDown(major, children);
   auto segmentOf = [&](int pair, int side) { return side == 0 ? major.pairs[pair].segmentA : major.pairs[pair].segmentB; };
@@ -367,7 +367,7 @@ void alignMerged(Alignment& out, const AlignOptions& options, const ProgressFn& 
     for (const Vec3& c : childB) turnedB.push_back(r * c);
     ap.cost = BoneAxisCost({a, loopA, partnerA, loopB, partnerB, childA, turnedB, surfaceFit(surfaceA, surfaceB, r, a)},
                            options.boneAxis)(0);
-    if (options.piecewise && options.childTwist) {
+    if (options.childTwist) {
       // Where the parent sphere has the loops: the turn of B's loop that Eq. 6.5's loop term
       // alone chooses, over the whole circle.
       BoneAxisOptions loopsOnly = options.boneAxis;
@@ -655,6 +655,11 @@ Alignment alignCharacters(const SphereParameterization& pa, const SphereParamete
   // the first failure is the one reported:
   //  1. R⊥ within options.boneAxis.window of R_pat, the spheres as stage 2 left them: the limbs'
   //     twist follows their 3D shape;
+  //  1b. as 1, with the children's spheres taking the twist between the parent sphere's loops and
+  //     R⊥ (AlignOptions::childTwist): where two parent spheres place a child's loops too
+  //     differently for one weight between them (fox↔cesium_man's chest), the common loop follows
+  //     the parent's and R⊥ still follows the shapes. Measured on fox↔cesium_man (morph
+  //     --simplify): ε(½) 0.4960 and 273 most inverted, against 0.5309 and 696 on attempt 2;
   //  2. as 1, with the shields laid out first and then turned to their loops' 3D twist, the
   //     root's too (stage 2 untwists only the others': a root's shields sit wherever its area
   //     spreading put them, up to 150° from their geometric directions);
@@ -664,7 +669,7 @@ Alignment alignCharacters(const SphereParameterization& pa, const SphereParamete
   //  4. as 3, with the shields laid out first (the built-in biped↔quadruped by roots and heads
   //     goes through without it and, in the browser's build, not with it).
   // The piece-wise baseline searches no angle: it makes 1 and 4 only, and then both again with
-  // the children's spheres taking the twist (AlignOptions::childTwist).
+  // the children's spheres taking the twist.
   const double circle = std::numbers::pi;
   struct Attempt {
     bool layout, untwist;
@@ -672,6 +677,7 @@ Alignment alignCharacters(const SphereParameterization& pa, const SphereParamete
     bool childTwist = false;
   };
   std::vector<Attempt> attempts = {{false, false, options.boneAxis.window}};
+  if (!options.piecewise && options.childTwist) attempts.push_back({false, false, options.boneAxis.window, true});
   const bool windowed = !options.piecewise && options.boneAxis.window < circle;
   if (windowed && options.layout && options.untwist) attempts.push_back({true, true, options.boneAxis.window});
   if (windowed) attempts.push_back({false, false, circle});

@@ -100,12 +100,12 @@ struct AlignOptions {
   /// geometric directions, where the 3D loop carried onto the sphere is meaningful.
   bool untwist = true;
   ShieldUntwistOptions shieldUntwist{.root = true};
-  /// The piece-wise baseline only: each boundary's common loop follows the parent sphere — A's
-  /// and B's loops there matched by the turn that Eq. 6.5's loop term alone chooses, over the
-  /// whole circle — and the child sphere takes the twist between that and its own turn
-  /// (AlignedPair::childTwist) — when the alignment without it fails (Alignment::childTwist says
-  /// which went through). Without it, the parent sphere's loops must turn by that twist about
-  /// their own centres, between shields that can lie a hair apart.
+  /// Each boundary's common loop follows the parent sphere — A's and B's loops there matched by
+  /// the turn that Eq. 6.5's loop term alone chooses, over the whole circle — and the child
+  /// sphere takes the twist between that and its own turn (AlignedPair::childTwist) — when the
+  /// alignment without it fails (Alignment::childTwist says which went through). Without it, the
+  /// parent sphere's loops must turn by that twist about their own centres, between shields that
+  /// can lie a hair apart. Both modes try it (alignCharacters lists the attempts).
   bool childTwist = true;
   /// Throws InputError naming the first option out of range.
   void validate() const;
