@@ -74,7 +74,8 @@ struct AlignOptions {
   /// surfaces as a third term, γ = 0.5 (bone_axis_rotation.h): the piece-wise baseline turns each
   /// pair by its surfaces, and Eq. 6.5 without them lost to it on ε at u = ½ on 4 of the 8 test
   /// pairs (morph --simplify; with them, 2: quadruped↔fox 0.3544 against 0.3531, fox↔cesium_man
-  /// 0.5309 against 0.4993). γ = 1 measured the same count; 0.2 half the gain on cesium_man↔biped.
+  /// 0.5309 against 0.4993 before its first attempt had the child twist). γ = 1 measured the same
+  /// count; 0.2 half the gain on cesium_man↔biped.
   BoneAxisOptions boneAxis{.gamma = 0.5, .window = std::numbers::pi / 4};
   RootRotationOptions rootRotation;
   bool piecewise = false;    // the piece-wise baseline instead of Alg. 6

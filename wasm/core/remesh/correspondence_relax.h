@@ -53,7 +53,11 @@ namespace sm {
 
 struct CorrespondenceRelaxOptions {
   bool enabled = true;
-  int maxSweeps = 12;        // >= 0
+  /// >= 0. Most pairs ran into 12 with E still falling; 40 lets them settle (quadruped↔fox
+  /// gives the same at 120). Unsimplified, most inverted / ε(½), hierarchical: quadruped↔fox 1 291
+  /// / 0.3595 at 12, 1 150 / 0.3554 at 40; cesium_man↔biped 2 751 / 0.3692, 2 658 / 0.3623;
+  /// horse↔deer 4 013 / 0.3754, 3 795 / 0.3716; about 4 s more on quadruped↔fox.
+  int maxSweeps = 40;
   double areaWeight = 1;     // λ >= 0
   /// The morph term: w_fold · ((τ − m) / τ)² where the fold margin m (morphFoldMargin) of a
   /// triangle against any piece it was tried on is below τ; m < 0 is a fold.
