@@ -659,7 +659,8 @@ Alignment alignCharacters(const SphereParameterization& pa, const SphereParamete
   //     R⊥ (AlignOptions::childTwist): where two parent spheres place a child's loops too
   //     differently for one weight between them (fox↔cesium_man's chest), the common loop follows
   //     the parent's and R⊥ still follows the shapes. Measured on fox↔cesium_man (morph
-  //     --simplify): ε(½) 0.4960 and 273 most inverted, against 0.5309 and 696 on attempt 2;
+  //     --simplify, 12 relaxation sweeps): ε(½) 0.4960 and 273 most inverted, against 0.5309 and
+  //     696 on attempt 2 (at 40 sweeps, 0.4974 and 277; piece-wise 0.4995 and 330);
   //  2. as 1, with the shields laid out first and then turned to their loops' 3D twist, the
   //     root's too (stage 2 untwists only the others': a root's shields sit wherever its area
   //     spreading put them, up to 150° from their geometric directions);
