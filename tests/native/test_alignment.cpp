@@ -628,7 +628,14 @@ TEST(AlignCharacters, CesiumManToBipedHierarchicalMorphDistortsLessThanPiecewise
     sm::Alignment relaxed = al;
     int before = 0, after = 0;
     for (std::size_t p = 0; p < relaxed.pairs.size(); ++p) {
-      const sm::CorrespondenceRelaxStats st = sm::relaxCorrespondence(relaxed.pairs[p], al.placement);
+      std::vector<double> fractions;  // reported after every sweep, rising, within (0, 1]
+      const sm::CorrespondenceRelaxStats st =
+          sm::relaxCorrespondence(relaxed.pairs[p], al.placement, {}, [&](double f) { fractions.push_back(f); });
+      EXPECT_EQ(static_cast<int>(fractions.size()), st.sweeps) << "pair " << p;
+      for (std::size_t k = 0; k < fractions.size(); ++k) {
+        EXPECT_GT(fractions[k], k ? fractions[k - 1] : 0.0);
+        EXPECT_LE(fractions[k], 1.0);
+      }
       before += st.foldsBefore, after += st.foldsAfter;
       for (const auto side : {&sm::AlignedPair::a, &sm::AlignedPair::b}) {
         const sm::SegmentSphere& was = (al.pairs[p].*side).aligned;

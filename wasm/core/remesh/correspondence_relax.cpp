@@ -213,7 +213,7 @@ class SideRelaxation {
       if (!fixed[v] && where_[v] >= 0) free_.push_back(v);
   }
 
-  CorrespondenceRelaxStats run() {
+  CorrespondenceRelaxStats run(const std::function<void(double)>& progress) {
     CorrespondenceRelaxStats stats;
     stats.side = side_;
     stats.freeVertices = static_cast<int>(free_.size());
@@ -238,6 +238,7 @@ class SideRelaxation {
         }
       }
       ++stats.sweeps;
+      if (progress) progress(double(stats.sweeps) / o_.maxSweeps);
       int folds = 0;
       const double next = total(&folds);
       stats.energyAfter = next;
@@ -425,12 +426,13 @@ std::vector<uint8_t> fixedVertices(const SegmentSphere& s) {
 }
 
 CorrespondenceRelaxStats relaxCorrespondence(AlignedPair& pair, const Similarity& placement,
-                                             const CorrespondenceRelaxOptions& options) {
+                                             const CorrespondenceRelaxOptions& options,
+                                             const std::function<void(double)>& progress) {
   options.validate();
   if (!options.enabled) return {};
   const auto started = std::chrono::steady_clock::now();
   const int side = ownTriangles(pair.b.aligned) > ownTriangles(pair.a.aligned) ? 1 : 0;
-  CorrespondenceRelaxStats stats = SideRelaxation(pair, side, placement, options).run();
+  CorrespondenceRelaxStats stats = SideRelaxation(pair, side, placement, options).run(progress);
   stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return stats;
 }

@@ -50,6 +50,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "align/hierarchical_alignment.h"
@@ -107,8 +108,10 @@ struct CorrespondenceRelaxStats {
 std::vector<uint8_t> fixedVertices(const SegmentSphere& s);
 
 /// Relaxes `pair`'s correspondence (its spheres as alignCharacters left them), B placed in A's
-/// frame by `placement`. InvariantError if the moving sphere is not bijective at the end.
+/// frame by `placement`. `progress` (may be empty) gets the share of `maxSweeps` done after every
+/// sweep. InvariantError if the moving sphere is not bijective at the end.
 CorrespondenceRelaxStats relaxCorrespondence(AlignedPair& pair, const Similarity& placement,
-                                             const CorrespondenceRelaxOptions& options = {});
+                                             const CorrespondenceRelaxOptions& options = {},
+                                             const std::function<void(double)>& progress = {});
 
 }  // namespace sm
