@@ -598,8 +598,9 @@ TEST_P(AlignPairingFile, KeepsTheInvariants) {
 // Issue 6, item 5 on cesium_man↔biped by its hand pairing (corpus): two rigs with different bone
 // rolls. With R⊥ started from R_pat (the dress poses, B placed in A's frame) and kept near it, the
 // geometric attempt goes through and the morph distorts less (Eq. 7.3 at u = ½) than the
-// piece-wise baseline's (measured unsimplified: 0.3623 against 0.3863 with the correspondence
-// relaxation's 40 sweeps, 0.3692 against 0.3904 with 12; 0.3757 at 12 without the surfaces in
+// piece-wise baseline's (measured unsimplified: 0.3582 against 0.3800 with the correspondence
+// relaxation trying every overlapped triangle and sampling about folds, 0.3623 against 0.3863
+// before that with 40 sweeps, 0.3692 against 0.3904 with 12; 0.3757 at 12 without the surfaces in
 // Eq. 6.5, BoneAxisOptions::gamma; before the piece-wise turn came from the surfaces,
 // piecewise_roll.h, 0.385 against 0.514).
 TEST(AlignCharacters, CesiumManToBipedHierarchicalMorphDistortsLessThanPiecewise) {
@@ -623,11 +624,18 @@ TEST(AlignCharacters, CesiumManToBipedHierarchicalMorphDistortsLessThanPiecewise
     // The correspondence relaxation (remesh/correspondence_relax.h), which the morph above ran:
     // the boundaries stay put bit for bit, the moved spheres stay bijective, the folds it
     // measures go down; and without it, the morph folds more and distorts more (measured
-    // unsimplified: 4 260 most inverted and ε 0.3767 without, 2 658 and 0.3623 with).
+    // unsimplified: 4 260 most inverted and ε 0.3767 without, 1 681 and 0.3582 with).
     sm::Alignment relaxed = al;
     int before = 0, after = 0;
     for (std::size_t p = 0; p < relaxed.pairs.size(); ++p) {
-      const sm::CorrespondenceRelaxStats st = sm::relaxCorrespondence(relaxed.pairs[p], al.placement);
+      std::vector<double> fractions;  // reported after every sweep, rising, within (0, 1]
+      const sm::CorrespondenceRelaxStats st =
+          sm::relaxCorrespondence(relaxed.pairs[p], al.placement, {}, [&](double f) { fractions.push_back(f); });
+      EXPECT_EQ(static_cast<int>(fractions.size()), st.sweeps) << "pair " << p;
+      for (std::size_t k = 0; k < fractions.size(); ++k) {
+        EXPECT_GT(fractions[k], k ? fractions[k - 1] : 0.0);
+        EXPECT_LE(fractions[k], 1.0);
+      }
       before += st.foldsBefore, after += st.foldsAfter;
       for (const auto side : {&sm::AlignedPair::a, &sm::AlignedPair::b}) {
         const sm::SegmentSphere& was = (al.pairs[p].*side).aligned;

@@ -357,6 +357,19 @@ TEST(MorphMetrics, FoldMarginIsTheLeastNormalRatioAlongTheMorph) {
   EXPECT_GT(sm::morphFoldMargin(a0, a1, a2, r * a0, r * a1, r * a2), 0);
   EXPECT_LT(sm::morphFoldMargin(a0, a1, a2, a0, sm::Vec3(-1.381, 0, 0), sm::Vec3(0, -1.0833, 0)), 0);
   EXPECT_EQ(sm::morphFoldMargin(a0, a1, a2, a0, a1, a1), 1);  // degenerate at one end: not measured
+  // B = 2·A: the ratio is (2 − u)² / (4 − 3u), least at u = ⅔: 8/9 (found, not sampled).
+  EXPECT_NEAR(sm::morphFoldMargin(a0, a1, a2, 2 * a0, 2 * a1, 2 * a2), 8.0 / 9.0, 1e-9);
+}
+
+// With a floor, the margin is the same below it, and the floor where the ratio provably stays
+// above: a triangle against itself (ratio 1 throughout) at once, B = 2·A (8/9) at or above it.
+TEST(MorphMetrics, FoldMarginWithAFloorIsExactBelowIt) {
+  const sm::Vec3 a0(0, 0, 0), a1(1, 0, 0), a2(0, 1, 0);
+  EXPECT_NEAR(sm::morphFoldMargin(a0, a1, a2, a0, sm::Vec3(-2, 0, 0), sm::Vec3(0, -0.5, 0), 0.25), -0.125, 1e-9);
+  EXPECT_EQ(sm::morphFoldMargin(a0, a1, a2, a0, a1, a2, 0.25), 0.25);
+  EXPECT_GE(sm::morphFoldMargin(a0, a1, a2, 2 * a0, 2 * a1, 2 * a2, 0.25), 0.25);
+  EXPECT_LT(sm::morphFoldMargin(a0, a1, a2, a0, sm::Vec3(-1.381, 0, 0), sm::Vec3(0, -1.0833, 0), 0.25), 0);
+  EXPECT_EQ(sm::morphFoldMargin(a0, a1, a2, a0, a1, a1, 0.25), 1);  // degenerate at one end: not measured
 }
 
 namespace {

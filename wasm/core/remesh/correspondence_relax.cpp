@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <unordered_map>
 
 #include "mesh/predicates.h"
@@ -16,6 +17,29 @@ namespace {
 
 using Role = SegmentSphere::TriangleRole;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Whether the arc p→q (shorter than π) meets the inside of the counter-clockwise spherical
+// triangle t: an end inside, or a proper crossing of one of t's edges. In floating point, not by
+// the exact predicate: this only chooses which pieces the fold term looks at, and a piece of
+// next to no area missed or added changes nothing.
+bool arcMeetsTriangle(const Vec3& p, const Vec3& q, const std::array<Vec3, 3>& t) {
+  auto side = [](const Vec3& a, const Vec3& b, const Vec3& c) { return a.dot(b.cross(c)); };
+  auto inside = [&](const Vec3& x) { return side(t[0], t[1], x) > 0 && side(t[1], t[2], x) > 0 && side(t[2], t[0], x) > 0; };
+  if (inside(p) || inside(q)) return true;
+  const Vec3 n = p.cross(q);
+  for (int k = 0; k < 3; ++k) {
+    const Vec3 &r = t[k], &w = t[(k + 1) % 3];
+    if (n.dot(r) * n.dot(w) < 0) {
+      const Vec3 m = r.cross(w);
+      if (m.dot(p) * m.dot(q) < 0) return true;
+    }
+  }
+  return false;
+}
+
+// A bound on the triangles of the other side that one moving triangle is tried against, a guard
+// against walking the whole sphere (on quadruped↔fox a moving triangle overlaps at most 39).
+constexpr std::size_t kMaxOverlap = 256;
 
 // The fixed side's sphere as a surface to look points up in: a visibility walk over its closed
 // mesh, and the 3D point (placed) at a place on it.
@@ -93,6 +117,27 @@ class SurfaceOnSphere {
   }
   const Vec3& normal(int f) const { return normal_[f]; }
 
+  /// Every triangle of this sphere that overlaps the spherical triangle `t` (counter-clockwise),
+  /// given the triangles its corners lie in: from those, across every edge that reaches into t.
+  /// Appends to `out` (cleared first).
+  void overlapping(const std::array<Vec3, 3>& t, const std::array<int, 3>& seeds, std::vector<int>& out) const {
+    out.clear();
+    if (seeds[0] >= 0 && seeds[0] == seeds[1] && seeds[1] == seeds[2]) {  // three corners in one convex triangle
+      out.push_back(seeds[0]);
+      return;
+    }
+    for (int g : seeds)
+      if (g >= 0 && std::find(out.begin(), out.end(), g) == out.end()) out.push_back(g);
+    for (std::size_t n = 0; n < out.size() && out.size() < kMaxOverlap; ++n) {
+      const auto& tri = s_.triangles[out[n]];
+      for (int k = 0; k < 3; ++k) {
+        const int g = next_[out[n]][k];
+        if (std::find(out.begin(), out.end(), g) != out.end()) continue;
+        if (arcMeetsTriangle(s_.sphere[tri[k]], s_.sphere[tri[(k + 1) % 3]], t)) out.push_back(g);
+      }
+    }
+  }
+
  private:
   const SegmentSphere& s_;
   std::vector<std::array<int, 3>> next_;
@@ -168,7 +213,7 @@ class SideRelaxation {
       if (!fixed[v] && where_[v] >= 0) free_.push_back(v);
   }
 
-  CorrespondenceRelaxStats run() {
+  CorrespondenceRelaxStats run(const std::function<void(double)>& progress) {
     CorrespondenceRelaxStats stats;
     stats.side = side_;
     stats.freeVertices = static_cast<int>(free_.size());
@@ -193,6 +238,7 @@ class SideRelaxation {
         }
       }
       ++stats.sweeps;
+      if (progress) progress(double(stats.sweeps) / o_.maxSweeps);
       int folds = 0;
       const double next = total(&folds);
       stats.energyAfter = next;
@@ -213,7 +259,7 @@ class SideRelaxation {
   double triangleEnergy(int t, int v, const Vec3& x, const Vec3& y, int f, bool* folds) const {
     const auto& tri = S_.triangles[t];
     std::array<Vec3, 3> place, im;
-    std::array<int, 4> pieces;
+    std::array<int, 3> pieces;
     Vec3 reference = Vec3::Zero();
     for (int c = 0; c < 3; ++c) {
       const bool replaced = tri[c] == v;
@@ -230,20 +276,15 @@ class SideRelaxation {
     if (!(det > 0)) return o_.flipCost;
     const double a = det / k_;
     double e = M.squaredNorm() / (2 * det) + o_.areaWeight * (a + 1 / a);
-    // The morph, piece by piece: t against the other side's triangles at its corners and centre.
-    // (Three corners in one convex triangle: the whole of t is in it.)
-    pieces[3] = pieces[0] == pieces[1] && pieces[1] == pieces[2]
-                    ? pieces[0]
-                    : other_.locate((place[0] + place[1] + place[2]).normalized(), pieces[0]);
+    // The morph, piece by piece: t against every triangle of the other side that it overlaps.
+    other_.overlapping(place, {pieces[0], pieces[1], pieces[2]}, overlap_);
     double margin = 1;
-    for (int n = 0; n < 4; ++n) {
-      const int g = pieces[n];
-      if (g < 0 || std::find(pieces.begin(), pieces.begin() + n, g) != pieces.begin() + n) continue;
+    for (const int g : overlap_) {
       std::array<Vec3, 3> piece;
       for (int c = 0; c < 3; ++c) piece[c] = other_.extended(g, place[c]);
       const Vec3 &m0 = own3d_[tri[0]], &m1 = own3d_[tri[1]], &m2 = own3d_[tri[2]];
-      margin = std::min(margin, side_ == 0 ? morphFoldMargin(m0, m1, m2, piece[0], piece[1], piece[2])
-                                           : morphFoldMargin(piece[0], piece[1], piece[2], m0, m1, m2));
+      margin = std::min(margin, side_ == 0 ? morphFoldMargin(m0, m1, m2, piece[0], piece[1], piece[2], o_.foldMargin)
+                                           : morphFoldMargin(piece[0], piece[1], piece[2], m0, m1, m2, o_.foldMargin));
     }
     if (folds) *folds = margin < 0;
     if (margin < o_.foldMargin) {
@@ -263,6 +304,16 @@ class SideRelaxation {
       *folds += f;
     }
     return e;
+  }
+
+  // Whether any triangle of v folds as they are.
+  bool foldsAround(int v) const {
+    for (int r = ringStart_[v]; r < ringStart_[v + 1]; ++r) {
+      bool folds = false;
+      triangleEnergy(ring_[r], -1, Vec3::Zero(), Vec3::Zero(), -1, &folds);
+      if (folds) return true;
+    }
+    return false;
   }
 
   // One step of v down the finite-difference gradient of its triangles' E, halved until E
@@ -303,18 +354,32 @@ class SideRelaxation {
     const Vec2 g((at(h, 0) - at(-h, 0)) / (2 * h), (at(0, h) - at(0, -h)) / (2 * h));
     if (!g.allFinite() || !(g.norm() > 0)) return shortest;
     const Vec3 d = -(g.x() * e1 + g.y() * e2).normalized();
-    double alpha = o_.step * shortest;
-    for (int halving = 0; halving < 10; ++halving, alpha *= 0.5) {
-      const Vec3 y = (x + alpha * d).normalized();
-      if (!inKernel(y)) continue;
+    double best = e0;
+    auto moveIfLower = [&](const Vec3& y, double than) {  // v to y if that is in its kernel and lowers E below `than`
+      if (!inKernel(y)) return false;
       int f = -1;
       Vec3 im = Vec3::Zero();
-      if (energyAt(y, &f, &im) < e0) {
-        X_[v] = y;
-        where_[v] = f;
-        image_[v] = im;
-        break;
-      }
+      const double e = energyAt(y, &f, &im);
+      if (!(e < than)) return false;
+      X_[v] = y;
+      where_[v] = f;
+      image_[v] = im;
+      best = e;
+      return true;
+    };
+    double alpha = o_.step * shortest;
+    for (int halving = 0; halving < 10; ++halving, alpha *= 0.5)
+      if (moveIfLower((x + alpha * d).normalized(), e0)) break;
+    // Where v's triangles fold, the samples about x: the fold term has narrow minima that a
+    // gradient step does not find.
+    if (o_.foldSamples > 0 && foldsAround(v)) {
+      constexpr double kRadii[] = {0.1, 0.2, 0.35, 0.5, 0.7};  // of the shortest arc
+      constexpr double kGoldenShift = 0.6180339887498949;    // of a step: each ring turned on from the last
+      for (int ring = 0; ring < int(std::size(kRadii)); ++ring)
+        for (int k = 0; k < o_.foldSamples; ++k) {
+          const double phi = 2 * std::numbers::pi * (k + kGoldenShift * ring) / o_.foldSamples;
+          moveIfLower((x + kRadii[ring] * shortest * (std::cos(phi) * e1 + std::sin(phi) * e2)).normalized(), best);
+        }
     }
     return shortest;
   }
@@ -330,6 +395,7 @@ class SideRelaxation {
   std::vector<Eigen::Matrix2d> restInverse_;
   double k_ = 0;
   std::vector<std::array<int, 2>> opposite_;
+  mutable std::vector<int> overlap_;
 };
 
 }  // namespace
@@ -343,6 +409,7 @@ void CorrespondenceRelaxOptions::validate() const {
   if (!(tolerance >= 0)) throw InputError("correspondence relaxation: tolerance must be >= 0");
   if (!(settled >= 0)) throw InputError("correspondence relaxation: settled must be >= 0");
   if (!(margin >= 0 && margin < 0.1)) throw InputError("correspondence relaxation: margin must be in [0, 0.1)");
+  if (foldSamples < 0) throw InputError("correspondence relaxation: foldSamples must be >= 0");
 }
 
 std::vector<uint8_t> fixedVertices(const SegmentSphere& s) {
@@ -359,12 +426,13 @@ std::vector<uint8_t> fixedVertices(const SegmentSphere& s) {
 }
 
 CorrespondenceRelaxStats relaxCorrespondence(AlignedPair& pair, const Similarity& placement,
-                                             const CorrespondenceRelaxOptions& options) {
+                                             const CorrespondenceRelaxOptions& options,
+                                             const std::function<void(double)>& progress) {
   options.validate();
   if (!options.enabled) return {};
   const auto started = std::chrono::steady_clock::now();
   const int side = ownTriangles(pair.b.aligned) > ownTriangles(pair.a.aligned) ? 1 : 0;
-  CorrespondenceRelaxStats stats = SideRelaxation(pair, side, placement, options).run();
+  CorrespondenceRelaxStats stats = SideRelaxation(pair, side, placement, options).run(progress);
   stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return stats;
 }

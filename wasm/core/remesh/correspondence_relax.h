@@ -9,9 +9,8 @@
 // side alone for its own distortion does not remove that: it is the relative map that must be
 // faithful.
 //
-// Per major pair, this moves the free vertices of one side on the sphere — the finer side, whose
-// triangles then mostly lie inside one triangle of the other, where the relative map is affine
-// and equal to the one this measures — with the other side fixed, minimizing
+// Per major pair, this moves the free vertices of one side on the sphere — the finer side, the
+// one with more own triangles — with the other side fixed, minimizing
 //
 //   E = Σ_t  C(M_t) + λ·(a_t + 1/a_t) + w_fold·((τ − m_t) / τ)²   (the last where m_t < τ)
 //
@@ -24,14 +23,21 @@
 //
 // The morph term looks at the overlay's pieces themselves: every piece of a moving triangle t and
 // a fixed triangle g carries one linear map, t's corners to where g's own map (extrapolated)
-// puts them, so the term tries t against the g at each of its corners and at its centre. The
-// chord image alone said that the folds fell by half where the overlay's did not move.
+// puts them, so the term tries t against every g that it overlaps (a walk from the g's of its
+// corners across the edges of g that reach into t). The chord image alone said that the folds
+// fell by half where the overlay's did not move. Both sides are refined to short arcs before
+// this (AlignOptions::maxEdgeArc), so the finer side is not finer everywhere: on quadruped↔fox,
+// most of the moving triangles that still fold overlap four or more of the other side's; trying
+// only the g's at t's corners and centre left 1 150 most inverted (unsimplified), all of them 1 015.
 //
 // Vertex by vertex: a finite-difference gradient in a tangent chart, a step along it halved
-// until E decreases. Measured, not hoped: the relaxation stops in a local minimum with folds
-// left (cesium_man↔biped's Shin.L keeps most of its folds), so it lowers the figure but does
-// not make it 0; and moving the coarser side, or both, does worse (the chord image of a coarse
-// triangle is far from the pieces it is cut into).
+// until E decreases; where the vertex's triangles fold, also samples about it (`foldSamples`
+// directions at five distances), keeping the lowest E, since the fold term has narrow minima
+// that the gradient does not find. Measured, not hoped: the relaxation stops in a local minimum
+// with folds left, so it lowers the figure but does not make it 0; and moving the coarser side,
+// or both, does worse (alternating sides, quadruped↔fox went from about 700 to 2 117 most
+// inverted; the two sides' counts of the same folds disagreed, likely because a fine triangle's
+// map extrapolated to a coarse triangle's corners is far less accurate than the other way).
 //
 // Invariants (checked): the boundaries never move (loop vertices, the other side's inserted
 // vertices, representative copies, the cap), so they still coincide; every
@@ -44,6 +50,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "align/hierarchical_alignment.h"
@@ -54,9 +61,10 @@ namespace sm {
 struct CorrespondenceRelaxOptions {
   bool enabled = true;
   /// >= 0. Most pairs ran into 12 with E still falling; 40 lets them settle (quadruped↔fox
-  /// gives the same at 120). Unsimplified, most inverted / ε(½), hierarchical: quadruped↔fox 1 291
-  /// / 0.3595 at 12, 1 150 / 0.3554 at 40; cesium_man↔biped 2 751 / 0.3692, 2 658 / 0.3623;
-  /// horse↔deer 4 013 / 0.3754, 3 795 / 0.3716; about 4 s more on quadruped↔fox.
+  /// gives the same at 120). Measured before the overlap walk and `foldSamples`, unsimplified,
+  /// most inverted / ε(½), hierarchical: quadruped↔fox 1 291 / 0.3595 at 12, 1 150 / 0.3554 at
+  /// 40; cesium_man↔biped 2 751 / 0.3692, 2 658 / 0.3623; horse↔deer 4 013 / 0.3754, 3 795 /
+  /// 0.3716; about 4 s more on quadruped↔fox.
   int maxSweeps = 40;
   double areaWeight = 1;     // λ >= 0
   /// The morph term: w_fold · ((τ − m) / τ)² where the fold margin m (morphFoldMargin) of a
@@ -73,6 +81,14 @@ struct CorrespondenceRelaxOptions {
   /// cesium_man↔biped, simplified, most inverted / ε: 1e-2 347 / 0.390, 1e-3 323 / 0.389, 1e-5
   /// 317 / 0.390 (a needle there first showed the overlay's shared-trace case, sphere_overlay.h).
   double margin = 1e-3;
+  /// Where a vertex's triangles fold: this many directions (>= 0; 0: none) at 0.1, 0.2, 0.35, 0.5
+  /// and 0.7 of its shortest arc, tried after the gradient step. Quadruped↔fox, unsimplified,
+  /// most inverted: 0 → 1 015, 8 → 778, 16 → 721, 32 → 709, 64 → 726 (692 at 16 since
+  /// morphFoldMargin finds its least exactly); turning the directions otherwise moves these by
+  /// about ±50. Relaxation time there: 6.3 s before the overlap walk and the samples, 17 s now;
+  /// on the page's default pair (biped↔quadruped by Hips and Head) 5.3 s → 34 s. Within that spread, neither distances out to 1.2 of the
+  /// arc nor sampling where a triangle is only near a fold (m < τ) did better.
+  int foldSamples = 16;
   /// Throws InputError naming the first option out of range.
   void validate() const;
 };
@@ -92,8 +108,10 @@ struct CorrespondenceRelaxStats {
 std::vector<uint8_t> fixedVertices(const SegmentSphere& s);
 
 /// Relaxes `pair`'s correspondence (its spheres as alignCharacters left them), B placed in A's
-/// frame by `placement`. InvariantError if the moving sphere is not bijective at the end.
+/// frame by `placement`. `progress` (may be empty) gets the share of `maxSweeps` done after every
+/// sweep. InvariantError if the moving sphere is not bijective at the end.
 CorrespondenceRelaxStats relaxCorrespondence(AlignedPair& pair, const Similarity& placement,
-                                             const CorrespondenceRelaxOptions& options = {});
+                                             const CorrespondenceRelaxOptions& options = {},
+                                             const std::function<void(double)>& progress = {});
 
 }  // namespace sm

@@ -1,5 +1,7 @@
 #include "remesh/morph.h"
 
+#include <algorithm>
+
 #include <Eigen/Geometry>
 
 namespace sm {
@@ -20,9 +22,12 @@ Morph morphCharacters(const Alignment& alignment, const Character& a, const Sphe
   if (relax.enabled) {
     report(progress, "relax", 0);
     relaxed = alignment;
+    const double pairs = static_cast<double>(relaxed.pairs.size());
     for (std::size_t p = 0; p < relaxed.pairs.size(); ++p) {
-      m.relaxation.push_back(relaxCorrespondence(relaxed.pairs[p], alignment.placement, relax));
-      report(progress, "relax", double(p + 1) / relaxed.pairs.size());
+      m.relaxation.push_back(relaxCorrespondence(relaxed.pairs[p], alignment.placement, relax, [&](double f) {
+        report(progress, "relax", (double(p) + std::min(f, 1.0)) / pairs);
+      }));
+      report(progress, "relax", double(p + 1) / pairs);
     }
   }
   m.common = buildCommonMesh(relax.enabled ? relaxed : alignment, pa, pb, options.remesh, progress);

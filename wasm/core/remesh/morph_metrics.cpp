@@ -40,16 +40,9 @@ bool normalCubic(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0,
   return true;
 }
 
-}  // namespace
-
-bool foldsInMorph(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0, const Vec3& b1, const Vec3& b2) {
-  NormalCubic cubic;
-  if (!normalCubic(a0, a1, a2, b0, b1, b2, cubic)) return false;
-  const double* f = cubic.f;
-  auto value = [&](double u) { return f[0] + u * (f[1] + u * (f[2] + u * f[3])); };
-  // The critical points: roots of f1 + 2·f2·u + 3·f3·u².
-  const double qa = 3 * f[3], qb = 2 * f[2], qc = f[1];
-  double roots[2];
+// The real roots of qa·u² + qb·u + qc (the linear one where qa is negligible), in `roots`;
+// returns how many.
+int quadraticRoots(double qa, double qb, double qc, double roots[2]) {
   int n = 0;
   if (std::abs(qa) <= 1e-12 * (std::abs(qb) + std::abs(qc))) {
     if (qb != 0) roots[n++] = -qc / qb;
@@ -58,6 +51,19 @@ bool foldsInMorph(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0
     roots[n++] = q / qa;
     if (q != 0) roots[n++] = qc / q;
   }
+  return n;
+}
+
+}  // namespace
+
+bool foldsInMorph(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0, const Vec3& b1, const Vec3& b2) {
+  NormalCubic cubic;
+  if (!normalCubic(a0, a1, a2, b0, b1, b2, cubic)) return false;
+  const double* f = cubic.f;
+  auto value = [&](double u) { return f[0] + u * (f[1] + u * (f[2] + u * f[3])); };
+  // The critical points: roots of f1 + 2·f2·u + 3·f3·u².
+  double roots[2];
+  const int n = quadraticRoots(3 * f[3], 2 * f[2], f[1], roots);
   for (int i = 0; i < n; ++i)
     if (roots[i] > 0 && roots[i] < 1 && value(roots[i]) < 0) return true;
   for (int step = 1; step < 10; ++step)  // the measured steps, whatever the rounding of the roots
@@ -65,26 +71,52 @@ bool foldsInMorph(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0
   return false;
 }
 
+namespace {
+
+double foldMargin(const NormalCubic& cubic) {
+  const double* f = cubic.f;
+  const double lb = cubic.areaB, d = cubic.areaA - cubic.areaB;  // the blend: lb + d·u > 0
+  auto ratio = [&](double u) { return (f[0] + u * (f[1] + u * (f[2] + u * f[3]))) / (lb + d * u); };
+  // The ratio's derivative has the sign of h = f'·blend − f·d, a cubic: the ratio's minima in
+  // (0, 1) are where h goes from − to +. Between the roots of h' (and 0, 1), h is monotone, so
+  // each such crossing is found by bisection, to 1e-6 in u.
+  const double h[4] = {f[1] * lb - d * f[0], 2 * f[2] * lb, 3 * f[3] * lb + f[2] * d, 2 * f[3] * d};
+  auto hAt = [&](double u) { return h[0] + u * (h[1] + u * (h[2] + u * h[3])); };
+  double cut[4] = {0, 0, 0, 1};
+  int n = 1 + quadraticRoots(3 * h[3], 2 * h[2], h[1], cut + 1);  // the roots of h'
+  for (int i = 1; i < n; ++i) cut[i] = std::clamp(cut[i], 0.0, 1.0);
+  cut[n++] = 1;
+  std::sort(cut, cut + n);
+  double best = 1;
+  for (int i = 0; i + 1 < n; ++i) {
+    double lo = cut[i], hi = cut[i + 1];
+    if (!(hAt(lo) < 0 && hAt(hi) > 0)) continue;
+    for (int step = 0; step < 20 && hi - lo > 1e-6; ++step) {
+      const double mid = 0.5 * (lo + hi);
+      (hAt(mid) < 0 ? lo : hi) = mid;
+    }
+    best = std::min(best, ratio(0.5 * (lo + hi)));
+  }
+  return best;
+}
+
+}  // namespace
+
 double morphFoldMargin(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0, const Vec3& b1, const Vec3& b2) {
   NormalCubic cubic;
+  return normalCubic(a0, a1, a2, b0, b1, b2, cubic) ? foldMargin(cubic) : 1;
+}
+
+double morphFoldMargin(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0, const Vec3& b1, const Vec3& b2,
+                       double floor) {
+  NormalCubic cubic;
   if (!normalCubic(a0, a1, a2, b0, b1, b2, cubic)) return 1;
+  // g(u) = cubic − floor · blend, in the Bernstein basis on [0, 1]: no coefficient below 0, no
+  // value below 0.
   const double* f = cubic.f;
-  const double la = cubic.areaA, lb = cubic.areaB;
-  // The ratio's minimum: on a grid, refined about the best sample by golden sections where it is
-  // below ½.
-  auto ratio = [&](double u) { return (f[0] + u * (f[1] + u * (f[2] + u * f[3]))) / ((1 - u) * lb + u * la); };
-  constexpr int kGrid = 16;
-  double best = 1, at = 0;
-  for (int i = 1; i < kGrid; ++i)
-    if (const double r = ratio(double(i) / kGrid); r < best) best = r, at = double(i) / kGrid;
-  if (at == 0 || best >= 0.5) return best;
-  double lo = at - 1.0 / kGrid, hi = at + 1.0 / kGrid;
-  constexpr double kGolden = 0.6180339887498949;
-  for (int i = 0; i < 16; ++i) {
-    const double m1 = hi - kGolden * (hi - lo), m2 = lo + kGolden * (hi - lo);
-    if (ratio(m1) < ratio(m2)) hi = m2; else lo = m1;
-  }
-  return std::min(best, ratio(0.5 * (lo + hi)));
+  const double g0 = f[0] - floor * cubic.areaB, g1 = f[1] - floor * (cubic.areaA - cubic.areaB);
+  if (g0 >= 0 && g0 + g1 / 3 >= 0 && g0 + (2 * g1 + f[2]) / 3 >= 0 && g0 + g1 + f[2] + f[3] >= 0) return floor;
+  return foldMargin(cubic);
 }
 
 MorphFigures measureMorph(std::span<const Vec3> a, std::span<const Vec3> b, std::span<const std::array<int, 3>> triangles) {

@@ -31,9 +31,16 @@ bool foldsInMorph(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0
 /// How far the same triangle is from folding in the morph: the least, over u in [0, 1], of the
 /// cubic above divided by the blend of the two ends' doubled areas, (1 − u)·|n_B| + u·|n_A|; 1 at
 /// both ends, negative exactly where foldsInMorph finds a fold (up to rounding). 1 if either end
-/// is degenerate. Values of ½ and more are a grid's least (u = k/16), those below it are refined
-/// to 1e-6 in u. Cost: O(1).
+/// is degenerate. The least is found to 1e-6 in u (the ratio's derivative has the sign of a
+/// cubic, whose crossings are bisected). Cost: O(1).
 double morphFoldMargin(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0, const Vec3& b1, const Vec3& b2);
+
+/// The same where it is below `floor`; `floor` where the ratio provably stays at or above it on
+/// [0, 1] (the cubic less `floor` times the blend has no negative Bernstein coefficient), which
+/// most triangles show at a glance, without the search. For callers that only care below a
+/// threshold. Cost: O(1).
+double morphFoldMargin(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0, const Vec3& b1, const Vec3& b2,
+                       double floor);
 
 struct MorphFigures {
   std::vector<double> u;              // 0, 0.1, …, 1
