@@ -1,6 +1,7 @@
 // Stage 5: the compatible remesh (issue 6) — the overlay of two spheres and the common mesh.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -181,6 +182,56 @@ TEST(SphereOverlay, ANeedleWhoseEdgesShareTheirFirstCrossingKeepsItsRegion) {
   EXPECT_NEAR(area[0], sm::sphericalArea(P, Q, R), 1e-9);
   EXPECT_NEAR(area[1], sm::sphericalArea(P, R, S), 1e-9);
   EXPECT_NEAR(totalArea(o), 4 * std::numbers::pi, 1e-9);
+}
+
+// Fans of B edges that leave one vertex P at angles 1e-6 to 1e-2 rad apart, with one of A's
+// edges passing 1e-10 to 1e-5 rad from P: their crossings lie within a few snaps of one another,
+// and each trace must still keep its place in the fan, and every B triangle's region its area.
+// The relaxed spheres of quadruped↔hexapod had such a fan (three B edges about 1e-3 rad apart,
+// crossing an A edge 1.4e-7 rad from their common vertex) and threw "found nothing ahead". The
+// overlay before this test failed on 284 of these 200 000 fans: traces that found no sector or
+// crossed another, regions that overlapped, and regions pinched in two at a crossing that two
+// traces went through, of which the flood filled one piece.
+TEST(SphereOverlay, FansOfNearlyParallelEdgesBesideAnAEdgeKeepTheirPlaces) {
+  const TestSphere a = octaSphere(0);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> U(0, 1);
+  int failed = 0;
+  double worst = 0;
+  for (int trial = 0; trial < 200000; ++trial) {
+    const double r = std::pow(10.0, -10 + 5 * U(rng));  // P's distance from the equator, A's edge
+    const double longitude = 0.3 + 0.9 * U(rng);
+    const double tilt = (U(rng) - 0.5) * 2.4;  // the fan's first direction from due south
+    const sm::Vec3 P = sm::Vec3(std::cos(longitude), std::sin(longitude), r).normalized();
+    const sm::Vec3 south(0, 0, -1), east(-std::sin(longitude), std::cos(longitude), 0);
+    const int k = 3 + int(U(rng) * 4);
+    TestSphere b{{P}, {}};
+    double angle = tilt;
+    for (int i = 0; i < k; ++i, angle += std::pow(10.0, -6 + 4 * U(rng))) {
+      sm::Vec3 d = std::cos(angle) * south + std::sin(angle) * east;
+      d = (d - d.dot(P) * P).normalized();
+      b.x.push_back((std::cos(0.7) * P + std::sin(0.7) * d).normalized());
+    }
+    for (int i = 1; i + 1 < k; ++i)
+      b.t.push_back(sm::orientSphere(b.x[0], b.x[i], b.x[i + 1]) > 0 ? std::array{0, i, i + 1} : std::array{0, i + 1, i});
+    std::shuffle(b.t.begin(), b.t.end(), rng);  // the order the edges are traced in
+    try {
+      const sm::SphereOverlay o = sm::overlaySpheres(a.view(), b.view(), std::vector<uint8_t>(b.t.size(), 1), {});
+      std::vector<double> area(b.t.size());
+      for (std::size_t f = 0; f < o.triangles.size(); ++f)
+        if (o.triangleB[f] >= 0) {
+          const auto& [i, j, l] = o.triangles[f];
+          area[o.triangleB[f]] += sm::sphericalArea(o.positions[i], o.positions[j], o.positions[l]);
+        }
+      for (std::size_t t = 0; t < b.t.size(); ++t)
+        worst = std::max(worst, std::abs(area[t] - sm::sphericalArea(b.x[b.t[t][0]], b.x[b.t[t][1]], b.x[b.t[t][2]])));
+    } catch (const sm::InvariantError& e) {
+      if (++failed <= 3) ADD_FAILURE() << "fan " << trial << " (P " << r << " from A's edge): " << e.what();
+    }
+  }
+  EXPECT_EQ(failed, 0);
+  // B's side bends by at most the snap (1e-9 rad) along edges 0.7 rad long.
+  EXPECT_LT(worst, 2e-9);
 }
 
 TEST(SphereOverlay, CentralProjectionBarycentricsOfPointsOnTheSphere) {

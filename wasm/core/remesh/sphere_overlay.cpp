@@ -1,5 +1,6 @@
 #include "remesh/sphere_overlay.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <unordered_map>
@@ -145,6 +146,13 @@ class Refinement {
     vt[v] = f, vt[e.p] = f, vt[e.r] = f, vt[e.q] = f1, vt[e.w] = e.s;
   }
 
+  /// Whether splitting edge k of f at unit p leaves every piece counter-clockwise.
+  bool canSplitEdge(int f, int k, const Vec3& p) const {
+    const Quad e = quad(f, k);
+    return orientSphere(x[e.p], p, x[e.r]) > 0 && orientSphere(p, x[e.q], x[e.r]) > 0 &&
+           orientSphere(x[e.q], p, x[e.w]) > 0 && orientSphere(p, x[e.p], x[e.w]) > 0;
+  }
+
   /// Edge k of f (from corner k to k + 1) replaced by the other diagonal of its two triangles,
   /// from f's third corner r. Both triangles take the far one's A triangle: the same one when
   /// the edge is on neither mesh, and the right one when r lies on an A edge within rounding.
@@ -252,10 +260,14 @@ SphereOverlay overlaySpheres(const SphereMeshView& a, const SphereMeshView& b, s
       const int v = m.addVertex(p);
       m.vb[v] = bv;
       at[bv] = v;
+      // On the nearest edge within snap, where its four pieces are counter-clockwise (in a thin
+      // triangle the point can be within snap of an edge's great circle far from the edge).
       int onEdge = -1;
+      double nearest = snap;
       for (int k = 0; k < 3; ++k) {
         const Vec3 e = m.x[m.t[f][k]].cross(m.x[m.t[f][(k + 1) % 3]]);
-        if (std::abs(e.dot(p)) < snap * e.norm()) onEdge = k;
+        const double d = std::abs(e.dot(p)) / e.norm();
+        if (d < nearest && m.canSplitEdge(f, k, p)) nearest = d, onEdge = k;
       }
       if (onEdge >= 0) m.splitEdge(f, onEdge, v);
       else m.splitTriangle(f, v);
@@ -268,6 +280,24 @@ SphereOverlay overlaySpheres(const SphereMeshView& a, const SphereMeshView& b, s
   // through the first's crossings), and the sliver between them is empty there.
   std::unordered_map<std::uint64_t, int> constrained;
   std::unordered_map<std::uint64_t, std::vector<int>> chains;  // B edge → refinement vertices, from its lower B end
+  std::unordered_multimap<int, std::uint64_t> through;          // crossing → the B edges whose chains pass it
+  // The least angle, at a shared end, between B's edge bu-bw and a B edge whose chain passes the
+  // crossing w (infinite if none shares an end with it). Exact enough to order B edges that
+  // leave one vertex at any angle the sphere can hold, unlike the directions to crossings near it.
+  auto fanGap = [&](int bu, int bw, int w) {
+    double gap = INFINITY;
+    const auto [first, last] = through.equal_range(w);
+    for (auto it = first; it != last; ++it) {
+      const int cu = int(it->second >> 32), cw = int(it->second & 0xffffffffu);
+      const int apex = cu == bu || cu == bw ? cu : cw == bu || cw == bw ? cw : -1;
+      if (apex < 0) continue;
+      const Vec3& o = b.positions[apex];
+      const Vec3 d1 = b.positions[apex == bu ? bw : bu] - o, d2 = b.positions[apex == cu ? cw : cu] - o;
+      const Vec3 t1 = d1 - d1.dot(o) * o, t2 = d2 - d2.dot(o) * o;
+      gap = std::min(gap, std::atan2(t1.cross(t2).norm(), t1.dot(t2)));
+    }
+    return gap;
+  };
   for (std::size_t bt = 0; bt < b.triangles.size(); ++bt) {
     if (!insert[bt]) continue;
     for (int k = 0; k < 3; ++k) {
@@ -294,25 +324,40 @@ SphereOverlay overlaySpheres(const SphereMeshView& a, const SphereMeshView& b, s
           chain.push_back(v);
           break;
         }
-        // What lies ahead: a vertex on the arc (within snap) in the forward direction τ, or
-        // the triangle whose sector at cur holds τ — with cur on the arc, that of the CCW
-        // triangle (cur, p, q) with p below the arc's plane and q above (in the tangent frame
-        // (τ, normal) at cur, whose cross product is the outward normal).
+        // What lies ahead: the triangle (cur, p, q) whose sector at cur holds the forward
+        // direction τ. cur is on the arc only within snap, so the sector is found in cur's own
+        // tangent frame (τ, level), `level` being the great circle through cur parallel to the
+        // arc (within snap of it everywhere): p not above that circle and q above it. Every step
+        // then stays inside that triangle — to p or q, or across p-q — so a trace never jumps
+        // over another B edge's chain, as it could by going to any vertex within snap of the
+        // arc: a few snaps from cur, such a vertex can lie in any direction, even beyond a B
+        // edge that leaves cur at a small angle to this one.
+        // The trace goes to p or q where one is A's or B's own vertex on the arc ahead of cur;
+        // another trace's crossing only where the cut would fall within snap of it (below).
         const Vec3 tau = normal.cross(m.x[cur]);
-        auto side = [&](int w) {
-          const double d = normal.dot(m.x[w]);
-          return d <= -snap ? -1 : d >= snap ? 1 : 0;
-        };
-        int ahead = -1, crossF = -1, crossK = -1;
-        double aheadDistance = INFINITY;
+        const Vec3 level = normal - normal.dot(m.x[cur]) * m.x[cur];
+        int crossF = -1, crossK = -1;
+        double crossAhead = -INFINITY;
         for (const auto& c : ring) {
           const int p = m.t[c.f][(c.k + 1) % 3], q = m.t[c.f][(c.k + 2) % 3];
-          const int sp = side(p), sq = side(q);
-          if (sp == 0) {
-            const double d = (m.x[p] - m.x[cur]).dot(tau);
-            if (d > 0 && d < aheadDistance) aheadDistance = d, ahead = p;
+          const double hp = level.dot(m.x[p]), hq = level.dot(m.x[q]);
+          if (!(hp <= 0 && hq > 0)) continue;
+          // A sector narrower than a half turn with p not above and q above holds τ (not −τ).
+          // Only one does, but rounding can make a second of a vertex just behind cur: then the
+          // one whose chord p-q crosses the circle farthest ahead (near cur, the chord of a
+          // nearly flat corner passes cur within rounding, so this alone does not tell).
+          const double ap = (m.x[p] - m.x[cur]).dot(tau), aq = (m.x[q] - m.x[cur]).dot(tau);
+          const double ahead = (ap * hq - aq * hp) / (hq - hp);
+          if (crossF < 0 || ahead > crossAhead) crossF = c.f, crossK = (c.k + 1) % 3, crossAhead = ahead;
+        }
+        int ahead = -1;
+        if (crossF >= 0) {
+          double aheadDistance = INFINITY;
+          for (const int w : {m.t[crossF][crossK], m.t[crossF][(crossK + 1) % 3]}) {
+            const double d = (m.x[w] - m.x[cur]).dot(tau);
+            const bool own = m.va[w] >= 0 || m.vb[w] >= 0;
+            if (own && std::abs(normal.dot(m.x[w])) < snap && d > 0 && d < aheadDistance) aheadDistance = d, ahead = w;
           }
-          if (sp < 0 && sq > 0) crossF = c.f, crossK = (c.k + 1) % 3;
         }
         if (ahead >= 0) {
           chain.push_back(cur = ahead);
@@ -334,11 +379,20 @@ SphereOverlay overlaySpheres(const SphereMeshView& a, const SphereMeshView& b, s
               continue;
             }
           }
-          Vec3 y = normal.cross(m.x[p].cross(m.x[q])).normalized();
+          Vec3 y = level.cross(m.x[p].cross(m.x[q])).normalized();
           if (y.dot(m.x[p] + m.x[q]) < 0) y = -y;
-          // A crossing next to an end of the edge is that end (no sliver pair beside it).
-          if ((y - m.x[p]).norm() < snap || (y - m.x[q]).norm() < snap) {
-            chain.push_back(cur = (y - m.x[p]).norm() < (y - m.x[q]).norm() ? p : q);
+          // A crossing next to an end of the edge is that end (no sliver pair beside it). Next to
+          // both (two crossings of other traces, a few snaps apart, with this one between them):
+          // the one whose traces leave this edge's end closest in angle, so that B edges leaving
+          // one vertex stay in their order there; by distance only where that does not tell.
+          const double toP = (y - m.x[p]).norm(), toQ = (y - m.x[q]).norm();
+          if (toP < snap || toQ < snap) {
+            int to = toP < toQ ? p : q;
+            if (toP < snap && toQ < snap) {
+              const double gapP = fanGap(bu, bw, p), gapQ = fanGap(bu, bw, q);
+              if (gapP != gapQ) to = gapP < gapQ ? p : q;
+            }
+            chain.push_back(cur = to);
             continue;
           }
           if ((y - m.x[cur]).norm() < snap) {  // cur is on the edge: no triangle there to cut
@@ -362,46 +416,46 @@ SphereOverlay overlaySpheres(const SphereMeshView& a, const SphereMeshView& b, s
         }
       }
       for (std::size_t i = 0; i + 1 < chain.size(); ++i) ++constrained[edgeKey(chain[i], chain[i + 1])];
+      for (std::size_t i = 1; i + 1 < chain.size(); ++i) through.emplace(chain[i], edgeKey(bu, bw));
     }
   }
 
-  // Each inserted B triangle's region: flood from the left of one of its chains' edges that no
-  // other B edge runs along, up to the chains.
+  // Each inserted B triangle's region: flooded from the left of every edge of its chains that no
+  // other B edge runs along, up to the chains. All of them, not one: where a trace went through
+  // another's vertex within snap of it (two B edges touch there), the region is two pieces that
+  // meet at that vertex, and a flood does not pass a vertex.
   out.triangleB.assign(m.t.size(), -1);
   std::vector<int> stack;
   for (std::size_t bt = 0; bt < b.triangles.size(); ++bt) {
     if (!insert[bt]) continue;
-    int seed = -1;
-    for (int k = 0; k < 3 && seed < 0; ++k) {
+    stack.clear();
+    for (int k = 0; k < 3; ++k) {
       const int b0 = b.triangles[bt][k], b1 = b.triangles[bt][(k + 1) % 3];
       const std::vector<int>& chain = chains[edgeKey(b0, b1)];
       const std::size_t n = chain.size();
       // Walked from b0 to b1 (the chain runs from the lower end): the region is on its left.
       auto walked = [&](std::size_t i) { return b0 < b1 ? chain[i] : chain[n - 1 - i]; };
-      for (std::size_t i = 0; i + 1 < n && seed < 0; ++i) {
+      for (std::size_t i = 0; i + 1 < n; ++i) {
         const int from = walked(i), to = walked(i + 1);
         if (constrained.find(edgeKey(from, to))->second != 1) continue;
+        int seed = -1;
         for (const auto& c : m.fan(from))
           if (m.t[c.f][(c.k + 1) % 3] == to) seed = c.f;
         SM_ASSERT(seed >= 0, "a chain's edge is an edge of the refinement");
+        stack.push_back(seed);
       }
     }
-    if (seed < 0) continue;  // every edge shared: the triangle covers nothing of the refinement
-    stack.assign(1, seed);
-    out.triangleB[seed] = static_cast<int>(bt);
+    // No such edge: every edge shared, the triangle covers nothing of the refinement.
     while (!stack.empty()) {
       const int f = stack.back();
       stack.pop_back();
-      for (int k = 0; k < 3; ++k) {
-        if (constrained.count(edgeKey(m.t[f][k], m.t[f][(k + 1) % 3]))) continue;
-        const int g = m.neighbour(f, k);
-        if (out.triangleB[g] == int(bt)) continue;
-        if (out.triangleB[g] >= 0)
-          throw InvariantError("overlay: B's triangles " + std::to_string(out.triangleB[g]) + " and " +
-                               std::to_string(bt) + " overlap on A's sphere");
-        out.triangleB[g] = static_cast<int>(bt);
-        stack.push_back(g);
-      }
+      if (out.triangleB[f] == int(bt)) continue;
+      if (out.triangleB[f] >= 0)
+        throw InvariantError("overlay: B's triangles " + std::to_string(out.triangleB[f]) + " and " +
+                             std::to_string(bt) + " overlap on A's sphere");
+      out.triangleB[f] = static_cast<int>(bt);
+      for (int k = 0; k < 3; ++k)
+        if (!constrained.count(edgeKey(m.t[f][k], m.t[f][(k + 1) % 3]))) stack.push_back(m.neighbour(f, k));
     }
   }
 

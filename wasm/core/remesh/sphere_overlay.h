@@ -8,8 +8,13 @@
 // edges the arc actually meets are visited, never all pairs. Afterwards every B edge is a chain
 // of edges of the result, every A edge too, so every result triangle lies in one A triangle and
 // in at most one B triangle (the region the chains of a B triangle close is flood-filled, from
-// an edge of its chains that no other B edge runs along: two B edges that leave a vertex closer
-// than the snap share their first pieces, and a needle between them is empty there).
+// every edge of its chains that no other B edge runs along: two B edges that leave a vertex closer
+// than the snap share their first pieces, and a needle between them is empty there; where a
+// trace goes through another's crossing, the region is pieces that meet at that vertex).
+// Each step of a trace stays inside the triangle its arc enters, so traces only meet at
+// vertices and along shared pieces, never cross; where a crossing falls within snap of two
+// others' crossings, it joins the one whose B edges leave its own end closest in angle, which
+// keeps the edges of a fan in their order.
 //
 // Shared vertices: where both meshes have a vertex at one point (the coincident boundary loops
 // after the exact alignment), B's vertex is given as A's (`shared`), and a B edge between two
