@@ -32,19 +32,36 @@ Vec3 planarBarycentric(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& 
 
 namespace {
 
-// The edge that local triangles t1 and t2 of `s` share, as its two vertices; {−1, −1} if none.
-std::array<int, 2> sharedEdge(const SegmentSphere& s, int t1, int t2) {
-  std::array<int, 2> out{-1, -1};
+// Where an overlay vertex that is not one of a side's own vertices lies on that side's mesh, from
+// the distinct triangles of that side whose overlay pieces it is a corner of (up to three, −1
+// after the last): on the edge that two of them share; at the one vertex that all of them share
+// where they share no edge (three, or two meeting at a vertex: the overlay put a crossing within
+// snap of that vertex and bent one of its edges through the crossing, which then lies on two of
+// its edges); else (one triangle) inside it.
+struct OnMesh {
+  int vertex = -1;
+  std::array<int, 2> edge{-1, -1};
+};
+OnMesh onMesh(const SegmentSphere& s, const std::array<int, 3>& in) {
+  OnMesh out;
+  if (in[1] < 0) return out;
+  std::array<int, 3> common{-1, -1, -1};
   int n = 0;
-  for (int u : s.triangles[t1])
-    if (std::find(s.triangles[t2].begin(), s.triangles[t2].end(), u) != s.triangles[t2].end() && n < 2) out[n++] = u;
-  return n == 2 ? out : std::array<int, 2>{-1, -1};
+  for (int u : s.triangles[in[0]]) {
+    bool inAll = true;
+    for (int k = 1; k < 3 && in[k] >= 0; ++k)
+      inAll = inAll && std::find(s.triangles[in[k]].begin(), s.triangles[in[k]].end(), u) != s.triangles[in[k]].end();
+    if (inAll) common[n++] = u;
+  }
+  if (n == 2 && in[2] < 0) out.edge = {common[0], common[1]};
+  else if (n == 1) out.vertex = common[0];
+  return out;
 }
 
 // Where overlay point x, in local triangle `triangle` of one side's aligned sphere, lies on that
-// character: its bind position (that of the sphere's own vertex `vertex` when it is one; on
-// `edge` when the overlay puts x on that edge of the side's mesh; else by the central-projection
-// weights) and its place in the parameterization mesh's source triangle. A point that the overlay
+// character: its bind position (that of the sphere's vertex `vertex` when x is that vertex or
+// at it within snap, onMesh; on `edge` when the overlay puts x on that edge of the side's mesh;
+// else by the central-projection weights) and its place in the parameterization mesh's source triangle. A point that the overlay
 // snapped onto an edge lies up to its `snap` off it, and the two triangles' weights would put it
 // at two points of the character, up to `snap` times the local 3D scale apart (6e-9 of the
 // diagonal on biped↔quadruped by roots and heads); on the edge, both corners agree.
@@ -163,22 +180,28 @@ CommonMesh buildCommonMesh(const Alignment& al, const SphereParameterization& pa
     out.crossings += ov.crossings;
     out.flips += ov.flips;
 
-    // Per overlay vertex and side, the first two distinct triangles of that side whose overlay
-    // pieces it is a corner of: a vertex that is not one of the side's own but lies in two of its
-    // triangles is on their shared edge.
+    // Per overlay vertex and side, the first three distinct triangles of that side whose overlay
+    // pieces it is a corner of (onMesh).
     const std::size_t N = ov.positions.size();
-    std::vector<std::array<int, 2>> inA(N, {-1, -1}), inB(N, {-1, -1});
-    auto note = [](std::array<int, 2>& in, int t) {
-      if (in[0] < 0) in[0] = t;
-      else if (in[0] != t && in[1] < 0) in[1] = t;
+    std::vector<std::array<int, 3>> inA(N, {-1, -1, -1}), inB(N, {-1, -1, -1});
+    auto note = [](std::array<int, 3>& in, int t) {
+      for (int& slot : in) {
+        if (slot == t) return;
+        if (slot < 0) {
+          slot = t;
+          return;
+        }
+      }
     };
     for (std::size_t f = 0; f < ov.triangles.size(); ++f)
       for (int v : ov.triangles[f]) {
         note(inA[v], ov.triangleA[f]);
         if (ov.triangleB[f] >= 0) note(inB[v], ov.triangleB[f]);
       }
-    auto edgeOf = [](const SegmentSphere& s, int vertex, const std::array<int, 2>& in) {
-      return vertex < 0 && in[1] >= 0 ? sharedEdge(s, in[0], in[1]) : std::array<int, 2>{-1, -1};
+    // The side's own vertex, or where onMesh puts one that is not.
+    auto locate = [](const SegmentSphere& s, int vertex, const std::array<int, 3>& in) {
+      if (vertex >= 0) return OnMesh{vertex, {-1, -1}};
+      return onMesh(s, in);
     };
     std::vector<int> common(N, -1);
     for (std::size_t f = 0; f < ov.triangles.size(); ++f) {
@@ -190,8 +213,9 @@ CommonMesh buildCommonMesh(const Alignment& al, const SphereParameterization& pa
       std::array<int, 3> tri;
       for (int k = 0; k < 3; ++k) {
         const int v = ov.triangles[f][k];
-        const auto [onA, atA] = onSide(A, ta, ov.vertexA[v], edgeOf(A, ov.vertexA[v], inA[v]), ov.positions[v], pa.mesh);
-        const auto [onB, atB] = onSide(B, tb, ov.vertexB[v], edgeOf(B, ov.vertexB[v], inB[v]), ov.positions[v], pb.mesh);
+        const OnMesh la = locate(A, ov.vertexA[v], inA[v]), lb = locate(B, ov.vertexB[v], inB[v]);
+        const auto [onA, atA] = onSide(A, ta, la.vertex, la.edge, ov.positions[v], pa.mesh);
+        const auto [onB, atB] = onSide(B, tb, lb.vertex, lb.edge, ov.positions[v], pb.mesh);
         out.cornerA.push_back(atA);
         out.cornerB.push_back(atB);
         if (common[v] < 0) {
