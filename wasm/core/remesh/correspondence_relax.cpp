@@ -277,7 +277,7 @@ class SideRelaxation {
     const double a = det / k_;
     double e = M.squaredNorm() / (2 * det) + o_.areaWeight * (a + 1 / a);
     // The morph, piece by piece: t against every triangle of the other side that it overlaps.
-    other_.overlapping(place, {pieces[0], pieces[1], pieces[2]}, overlap_);
+    other_.overlapping(place, pieces, overlap_);
     double margin = 1;
     for (const int g : overlap_) {
       std::array<Vec3, 3> piece;
@@ -306,16 +306,6 @@ class SideRelaxation {
     return e;
   }
 
-  // Whether any triangle of v folds as they are.
-  bool foldsAround(int v) const {
-    for (int r = ringStart_[v]; r < ringStart_[v + 1]; ++r) {
-      bool folds = false;
-      triangleEnergy(ring_[r], -1, Vec3::Zero(), Vec3::Zero(), -1, &folds);
-      if (folds) return true;
-    }
-    return false;
-  }
-
   // One step of v down the finite-difference gradient of its triangles' E, halved until E
   // decreases and v stays in its kernel with the shape margin. Returns v's shortest arc.
   double moveVertex(int v) {
@@ -336,21 +326,29 @@ class SideRelaxation {
         if (orientSphere(x, X_[p], X_[q]) <= 0 || shapeMargin(x, X_[p], X_[q]) < floor) return false;
       return true;
     };
-    auto energyAt = [&](const Vec3& x, int* placeOut, Vec3* imageOut) {
+    // E of v's triangles with v at x; `folds` (may be null): whether any of them folds there.
+    auto energyAt = [&](const Vec3& x, int* placeOut, Vec3* imageOut, bool* folds) {
       const int f = other_.locate(x, where_[v]);
       if (f < 0 || !other_.isOwn(f)) return kInf;  // the free vertices stay in the own region
       const Vec3 y = other_.point(f, x);
       double e = 0;
-      for (int r = ringStart_[v]; r < ringStart_[v + 1]; ++r) e += triangleEnergy(ring_[r], v, x, y, f, nullptr);
+      bool any = false;
+      for (int r = ringStart_[v]; r < ringStart_[v + 1]; ++r) {
+        bool one = false;
+        e += triangleEnergy(ring_[r], v, x, y, f, folds ? &one : nullptr);
+        any = any || one;
+      }
       if (placeOut) *placeOut = f, *imageOut = y;
+      if (folds) *folds = any;
       return e;
     };
     const Vec3 x = X_[v];
-    const double e0 = energyAt(x, nullptr, nullptr);
+    bool folds = false;  // whether v's triangles fold where v is
+    const double e0 = energyAt(x, nullptr, nullptr, &folds);
     if (!std::isfinite(e0)) return shortest;
     const Vec3 e1 = x.unitOrthogonal(), e2 = x.cross(e1);
     const double h = 1e-3 * shortest;
-    auto at = [&](double s, double t) { return energyAt((x + s * e1 + t * e2).normalized(), nullptr, nullptr); };
+    auto at = [&](double s, double t) { return energyAt((x + s * e1 + t * e2).normalized(), nullptr, nullptr, nullptr); };
     const Vec2 g((at(h, 0) - at(-h, 0)) / (2 * h), (at(0, h) - at(0, -h)) / (2 * h));
     if (!g.allFinite() || !(g.norm() > 0)) return shortest;
     const Vec3 d = -(g.x() * e1 + g.y() * e2).normalized();
@@ -359,12 +357,14 @@ class SideRelaxation {
       if (!inKernel(y)) return false;
       int f = -1;
       Vec3 im = Vec3::Zero();
-      const double e = energyAt(y, &f, &im);
+      bool foldsThere = false;
+      const double e = energyAt(y, &f, &im, &foldsThere);
       if (!(e < than)) return false;
       X_[v] = y;
       where_[v] = f;
       image_[v] = im;
       best = e;
+      folds = foldsThere;
       return true;
     };
     double alpha = o_.step * shortest;
@@ -372,7 +372,7 @@ class SideRelaxation {
       if (moveIfLower((x + alpha * d).normalized(), e0)) break;
     // Where v's triangles fold, the samples about x: the fold term has narrow minima that a
     // gradient step does not find.
-    if (o_.foldSamples > 0 && foldsAround(v)) {
+    if (o_.foldSamples > 0 && folds) {
       constexpr double kRadii[] = {0.1, 0.2, 0.35, 0.5, 0.7};  // of the shortest arc
       constexpr double kGoldenShift = 0.6180339887498949;    // of a step: each ring turned on from the last
       for (int ring = 0; ring < int(std::size(kRadii)); ++ring)
