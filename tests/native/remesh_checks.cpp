@@ -8,6 +8,8 @@
 #include "mesh/surface_distance.h"
 #include "mesh/topology.h"
 #include "mesh/weld.h"
+#include "remesh/correspondence_relax.h"
+#include "sphere/sphere_check.h"
 
 namespace smtest {
 
@@ -65,6 +67,25 @@ void expectCommonMeshInvariants(const sm::CommonMesh& cm, const sm::Character& a
     EXPECT_EQ(badNormal, 0);
     EXPECT_EQ(badSkin, 0);
   }
+}
+
+// What the morph overlays: the alignment with its correspondence relaxed. The loops stay put bit
+// for bit, every moved sphere stays bijective, and the common mesh keeps item 2's invariants
+// (the relaxed spheres once met a case the overlay's trace did not handle, on quadruped↔hexapod).
+void expectRelaxedCommonMeshInvariants(const sm::Alignment& al, const sm::Character& a,
+                                       const sm::SphereParameterization& pa, const sm::Character& b,
+                                       const sm::SphereParameterization& pb) {
+  const sm::Alignment relaxed = sm::relaxAlignment(al);
+  for (std::size_t p = 0; p < relaxed.pairs.size(); ++p)
+    for (const auto side : {&sm::AlignedPair::a, &sm::AlignedPair::b}) {
+      const sm::SegmentSphere& was = (al.pairs[p].*side).aligned;
+      const sm::SegmentSphere& now = (relaxed.pairs[p].*side).aligned;
+      for (int v : was.parentLoop) EXPECT_EQ(now.sphere[v], was.sphere[v]) << "pair " << p;
+      for (const auto& shield : was.shields)
+        for (int v : shield.loop) EXPECT_EQ(now.sphere[v], was.sphere[v]) << "pair " << p;
+      EXPECT_TRUE(sm::isBijective(now)) << "pair " << p;
+    }
+  expectCommonMeshInvariants(sm::buildCommonMesh(relaxed, pa, pb), a, pa, b, pb);
 }
 
 }  // namespace smtest

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "character/character.h"
+#include "align/hierarchical_alignment.h"
 #include "remesh/common_mesh.h"
 
 namespace smtest {
@@ -12,5 +13,11 @@ namespace smtest {
 /// valid joints).
 void expectCommonMeshInvariants(const sm::CommonMesh& cm, const sm::Character& a, const sm::SphereParameterization& pa,
                                 const sm::Character& b, const sm::SphereParameterization& pb);
+
+/// The same on the common mesh of the relaxed alignment (correspondence_relax.h), which is what
+/// the morph builds; and the relaxation kept the loops bit for bit and every sphere bijective.
+void expectRelaxedCommonMeshInvariants(const sm::Alignment& al, const sm::Character& a,
+                                       const sm::SphereParameterization& pa, const sm::Character& b,
+                                       const sm::SphereParameterization& pb);
 
 }  // namespace smtest

@@ -530,8 +530,10 @@ TEST(AlignCharacters, BuiltinQuadrupedAndHexapodByTheirFullPairingFile) {
   const sm::Alignment al = sm::alignCharacters(pa, pb, major, sm::placementOfB(major, a.skeleton, b.skeleton));
   ASSERT_EQ(al.pairs.size(), 11u);
   expectAlignmentInvariants(al);
-  // Stage 5 on it (issue 6, item 2): the common mesh of all eleven spheres.
+  // Stage 5 on it (issue 6, item 2): the common mesh of all eleven spheres, as aligned and as the
+  // morph builds it, relaxed.
   smtest::expectCommonMeshInvariants(sm::buildCommonMesh(al, pa, pb), a, pa, b, pb);
+  smtest::expectRelaxedCommonMeshInvariants(al, a, pa, b, pb);
 }
 
 namespace {
@@ -591,8 +593,9 @@ TEST_P(AlignPairingFile, KeepsTheInvariants) {
   EXPECT_EQ(al.failedAttempts.empty(), firstAttempt);
   for (const std::string& why : al.failedAttempts) EXPECT_FALSE(why.empty());
   expectAlignmentInvariants(al);
-  // Stage 5 on every aligned test pair (issue 6, item 2).
+  // Stage 5 on every aligned test pair (issue 6, item 2), as aligned and relaxed.
   smtest::expectCommonMeshInvariants(sm::buildCommonMesh(al, pa, pb), *a, pa, *b, pb);
+  smtest::expectRelaxedCommonMeshInvariants(al, *a, pa, *b, pb);
 }
 
 // Issue 6, item 5 on cesium_man↔biped by its hand pairing (corpus): two rigs with different bone

@@ -437,4 +437,18 @@ CorrespondenceRelaxStats relaxCorrespondence(AlignedPair& pair, const Similarity
   return stats;
 }
 
+Alignment relaxAlignment(const Alignment& alignment, const CorrespondenceRelaxOptions& options,
+                         std::vector<CorrespondenceRelaxStats>* stats, const std::function<void(double)>& progress) {
+  Alignment relaxed = alignment;
+  const double pairs = static_cast<double>(relaxed.pairs.size());
+  for (std::size_t p = 0; p < relaxed.pairs.size(); ++p) {
+    const CorrespondenceRelaxStats st = relaxCorrespondence(relaxed.pairs[p], alignment.placement, options, [&](double f) {
+      if (progress) progress((double(p) + std::min(f, 1.0)) / pairs);
+    });
+    if (stats) stats->push_back(st);
+    if (progress) progress(double(p + 1) / pairs);
+  }
+  return relaxed;
+}
+
 }  // namespace sm

@@ -114,4 +114,10 @@ CorrespondenceRelaxStats relaxCorrespondence(AlignedPair& pair, const Similarity
                                              const CorrespondenceRelaxOptions& options = {},
                                              const std::function<void(double)>& progress = {});
 
+/// A copy of `alignment` with every pair relaxed in turn (what the morph overlays), each pair's
+/// stats appended to `stats` (may be null). `progress` gets the share of all pairs done.
+Alignment relaxAlignment(const Alignment& alignment, const CorrespondenceRelaxOptions& options = {},
+                         std::vector<CorrespondenceRelaxStats>* stats = nullptr,
+                         const std::function<void(double)>& progress = {});
+
 }  // namespace sm

@@ -21,14 +21,7 @@ Morph morphCharacters(const Alignment& alignment, const Character& a, const Sphe
   Alignment relaxed;  // the alignment with its correspondence relaxed (correspondence_relax.h)
   if (relax.enabled) {
     report(progress, "relax", 0);
-    relaxed = alignment;
-    const double pairs = static_cast<double>(relaxed.pairs.size());
-    for (std::size_t p = 0; p < relaxed.pairs.size(); ++p) {
-      m.relaxation.push_back(relaxCorrespondence(relaxed.pairs[p], alignment.placement, relax, [&](double f) {
-        report(progress, "relax", (double(p) + std::min(f, 1.0)) / pairs);
-      }));
-      report(progress, "relax", double(p + 1) / pairs);
-    }
+    relaxed = relaxAlignment(alignment, relax, &m.relaxation, [&](double f) { report(progress, "relax", f); });
   }
   m.common = buildCommonMesh(relax.enabled ? relaxed : alignment, pa, pb, options.remesh, progress);
   if (options.simplify) {
