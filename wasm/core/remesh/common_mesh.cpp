@@ -32,8 +32,8 @@ Vec3 planarBarycentric(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& 
 
 namespace {
 
-// Where an overlay vertex that is not one of a side's own vertices lies on that side's mesh, from
-// the distinct triangles of that side whose overlay pieces it is a corner of (up to three, −1
+// Where an overlay vertex lies on a side's mesh: at `vertex` if it is that side's own vertex
+// (else −1); otherwise from the distinct triangles of that side whose overlay pieces it is a corner of (up to three, −1
 // after the last): on the edge that two of them share; at the one vertex that all of them share
 // where they share no edge (three, or two meeting at a vertex: the overlay put a crossing within
 // snap of that vertex and bent one of its edges through the crossing, which then lies on two of
@@ -42,9 +42,10 @@ struct OnMesh {
   int vertex = -1;
   std::array<int, 2> edge{-1, -1};
 };
-OnMesh onMesh(const SegmentSphere& s, const std::array<int, 3>& in) {
+OnMesh onMesh(const SegmentSphere& s, int vertex, const std::array<int, 3>& in) {
   OnMesh out;
-  if (in[1] < 0) return out;
+  if (vertex >= 0) out.vertex = vertex;
+  if (vertex >= 0 || in[1] < 0) return out;
   std::array<int, 3> common{-1, -1, -1};
   int n = 0;
   for (int u : s.triangles[in[0]]) {
@@ -61,10 +62,11 @@ OnMesh onMesh(const SegmentSphere& s, const std::array<int, 3>& in) {
 // Where overlay point x, in local triangle `triangle` of one side's aligned sphere, lies on that
 // character: its bind position (that of the sphere's vertex `vertex` when x is that vertex or
 // at it within snap, onMesh; on `edge` when the overlay puts x on that edge of the side's mesh;
-// else by the central-projection weights) and its place in the parameterization mesh's source triangle. A point that the overlay
-// snapped onto an edge lies up to its `snap` off it, and the two triangles' weights would put it
-// at two points of the character, up to `snap` times the local 3D scale apart (6e-9 of the
-// diagonal on biped↔quadruped by roots and heads); on the edge, both corners agree.
+// else by the central-projection weights) and its place in the parameterization mesh's source
+// triangle. A point that the overlay snapped onto an edge lies up to its `snap` off it, and the
+// two triangles' weights would put it at two points of the character, up to `snap` times the
+// local 3D scale apart (6e-9 of the diagonal on biped↔quadruped by roots and heads); on the
+// edge, both corners agree.
 std::pair<Vec3, SurfacePoint> onSide(const SegmentSphere& s, int triangle, int vertex, std::array<int, 2> edge,
                                      const Vec3& x, const Mesh& mesh) {
   const auto& t = s.triangles[triangle];
@@ -198,11 +200,6 @@ CommonMesh buildCommonMesh(const Alignment& al, const SphereParameterization& pa
         note(inA[v], ov.triangleA[f]);
         if (ov.triangleB[f] >= 0) note(inB[v], ov.triangleB[f]);
       }
-    // The side's own vertex, or where onMesh puts one that is not.
-    auto locate = [](const SegmentSphere& s, int vertex, const std::array<int, 3>& in) {
-      if (vertex >= 0) return OnMesh{vertex, {-1, -1}};
-      return onMesh(s, in);
-    };
     std::vector<int> common(N, -1);
     for (std::size_t f = 0; f < ov.triangles.size(); ++f) {
       const int ta = ov.triangleA[f], tb = ov.triangleB[f];
@@ -213,7 +210,7 @@ CommonMesh buildCommonMesh(const Alignment& al, const SphereParameterization& pa
       std::array<int, 3> tri;
       for (int k = 0; k < 3; ++k) {
         const int v = ov.triangles[f][k];
-        const OnMesh la = locate(A, ov.vertexA[v], inA[v]), lb = locate(B, ov.vertexB[v], inB[v]);
+        const OnMesh la = onMesh(A, ov.vertexA[v], inA[v]), lb = onMesh(B, ov.vertexB[v], inB[v]);
         const auto [onA, atA] = onSide(A, ta, la.vertex, la.edge, ov.positions[v], pa.mesh);
         const auto [onB, atB] = onSide(B, tb, lb.vertex, lb.edge, ov.positions[v], pb.mesh);
         out.cornerA.push_back(atA);

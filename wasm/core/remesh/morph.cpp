@@ -1,7 +1,5 @@
 #include "remesh/morph.h"
 
-#include <algorithm>
-
 #include <Eigen/Geometry>
 
 namespace sm {

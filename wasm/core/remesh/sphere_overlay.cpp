@@ -8,6 +8,7 @@
 
 #include "common/error.h"
 #include "mesh/predicates.h"
+#include "sphere/spherical_geometry.h"
 
 namespace sm {
 
@@ -291,10 +292,8 @@ SphereOverlay overlaySpheres(const SphereMeshView& a, const SphereMeshView& b, s
       const int cu = int(it->second >> 32), cw = int(it->second & 0xffffffffu);
       const int apex = cu == bu || cu == bw ? cu : cw == bu || cw == bw ? cw : -1;
       if (apex < 0) continue;
-      const Vec3& o = b.positions[apex];
-      const Vec3 d1 = b.positions[apex == bu ? bw : bu] - o, d2 = b.positions[apex == cu ? cw : cu] - o;
-      const Vec3 t1 = d1 - d1.dot(o) * o, t2 = d2 - d2.dot(o) * o;
-      gap = std::min(gap, std::atan2(t1.cross(t2).norm(), t1.dot(t2)));
+      gap = std::min(gap, sphericalCornerAngle(b.positions[apex], b.positions[apex == bu ? bw : bu],
+                                               b.positions[apex == cu ? cw : cu]));
     }
     return gap;
   };
