@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 #include <tuple>
 
 #include "mesh/surface_distance.h"
@@ -76,16 +77,22 @@ void expectRelaxedCommonMeshInvariants(const sm::Alignment& al, const sm::Charac
                                        const sm::SphereParameterization& pa, const sm::Character& b,
                                        const sm::SphereParameterization& pb) {
   const sm::Alignment relaxed = sm::relaxAlignment(al);
-  for (std::size_t p = 0; p < relaxed.pairs.size(); ++p)
-    for (const auto side : {&sm::AlignedPair::a, &sm::AlignedPair::b}) {
-      const sm::SegmentSphere& was = (al.pairs[p].*side).aligned;
-      const sm::SegmentSphere& now = (relaxed.pairs[p].*side).aligned;
-      for (int v : was.parentLoop) EXPECT_EQ(now.sphere[v], was.sphere[v]) << "pair " << p;
-      for (const auto& shield : was.shields)
-        for (int v : shield.loop) EXPECT_EQ(now.sphere[v], was.sphere[v]) << "pair " << p;
-      EXPECT_TRUE(sm::isBijective(now)) << "pair " << p;
-    }
+  for (std::size_t p = 0; p < relaxed.pairs.size(); ++p) {
+    SCOPED_TRACE("pair " + std::to_string(p));
+    expectRelaxationKeptLoopsAndBijectivity(al.pairs[p], relaxed.pairs[p]);
+  }
   expectCommonMeshInvariants(sm::buildCommonMesh(relaxed, pa, pb), a, pa, b, pb);
+}
+
+void expectRelaxationKeptLoopsAndBijectivity(const sm::AlignedPair& was, const sm::AlignedPair& now) {
+  for (const auto side : {&sm::AlignedPair::a, &sm::AlignedPair::b}) {
+    const sm::SegmentSphere& before = (was.*side).aligned;
+    const sm::SegmentSphere& after = (now.*side).aligned;
+    for (int v : before.parentLoop) EXPECT_EQ(after.sphere[v], before.sphere[v]);
+    for (const auto& shield : before.shields)
+      for (int v : shield.loop) EXPECT_EQ(after.sphere[v], before.sphere[v]);
+    EXPECT_TRUE(sm::isBijective(after));
+  }
 }
 
 }  // namespace smtest

@@ -20,4 +20,8 @@ void expectRelaxedCommonMeshInvariants(const sm::Alignment& al, const sm::Charac
                                        const sm::SphereParameterization& pa, const sm::Character& b,
                                        const sm::SphereParameterization& pb);
 
+/// One pair before and after relaxCorrespondence: both sides' loops bit for bit where they were,
+/// both spheres bijective.
+void expectRelaxationKeptLoopsAndBijectivity(const sm::AlignedPair& was, const sm::AlignedPair& now);
+
 }  // namespace smtest

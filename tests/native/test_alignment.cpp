@@ -640,14 +640,8 @@ TEST(AlignCharacters, CesiumManToBipedHierarchicalMorphDistortsLessThanPiecewise
         EXPECT_LE(fractions[k], 1.0);
       }
       before += st.foldsBefore, after += st.foldsAfter;
-      for (const auto side : {&sm::AlignedPair::a, &sm::AlignedPair::b}) {
-        const sm::SegmentSphere& was = (al.pairs[p].*side).aligned;
-        const sm::SegmentSphere& now = (relaxed.pairs[p].*side).aligned;
-        for (int v : was.parentLoop) EXPECT_EQ(now.sphere[v], was.sphere[v]);
-        for (const auto& shield : was.shields)
-          for (int v : shield.loop) EXPECT_EQ(now.sphere[v], was.sphere[v]);
-        EXPECT_TRUE(sm::isBijective(now)) << "pair " << p;
-      }
+      SCOPED_TRACE("pair " + std::to_string(p));
+      smtest::expectRelaxationKeptLoopsAndBijectivity(al.pairs[p], relaxed.pairs[p]);
     }
     std::printf("cesium_man-biped: folding own triangles before the relaxation %d, after %d\n", before, after);
     EXPECT_LT(after, 0.7 * before);
