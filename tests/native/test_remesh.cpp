@@ -16,6 +16,7 @@
 #include "mesh/weld.h"
 #include "remesh/common_mesh.h"
 #include "remesh/common_simplify.h"
+#include "remesh/fold_slide.h"
 #include "remesh/morph_metrics.h"
 #include "pairing/placement.h"
 #include "remesh/sphere_overlay.h"
@@ -64,6 +65,15 @@ double totalArea(const sm::SphereOverlay& o) {
 
 bool inside(const sm::Vec3& p, const sm::Vec3& a, const sm::Vec3& b, const sm::Vec3& c) {
   return sm::orientSphere(a, b, p) > 0 && sm::orientSphere(b, c, p) > 0 && sm::orientSphere(c, a, p) > 0;
+}
+
+// The triangles of `m` that fold somewhere in the morph, B placed by `placement`.
+int foldingTriangles(const sm::CommonMesh& m, const sm::Similarity& placement = {}) {
+  int n = 0;
+  for (const auto& [i, j, k] : m.triangles)
+    n += sm::foldsInMorph(m.positionA[i], m.positionA[j], m.positionA[k], placement.apply(m.positionB[i]),
+                          placement.apply(m.positionB[j]), placement.apply(m.positionB[k]));
+  return n;
 }
 
 }  // namespace
@@ -261,7 +271,7 @@ TEST(CommonMesh, BuiltinBipedAndQuadrupedByRootsAndHeadsIsOneClosedMeshExactAtBo
   EXPECT_GT(cm.crossings, 0);
   for (int p = 0; p < 2; ++p) EXPECT_GT(std::count(cm.trianglePair.begin(), cm.trianglePair.end(), p), 0);
   // Item 2's optional simplification: both sides within 0.2 % of their diagonals, still one
-  // closed genus-0 piece (measured: 157 k → 45 k triangles, 0.10 % and 0.11 %).
+  // closed genus-0 piece (measured: 157 k → 45 k triangles).
   sm::CommonMesh simple = cm;
   const sm::SimplifyStats st = sm::simplifyCommonMesh(simple, pa, pb, al.placement);
   EXPECT_EQ(st.trianglesBefore, int(cm.triangles.size()));
@@ -272,26 +282,24 @@ TEST(CommonMesh, BuiltinBipedAndQuadrupedByRootsAndHeadsIsOneClosedMeshExactAtBo
   for (const auto& [side, mesh] : {std::pair{&simple.positionA, &r.a.mesh}, std::pair{&simple.positionB, &r.b.mesh}})
     EXPECT_LE(sm::hausdorffDistance(*side, simple.triangles, mesh->positions, mesh->triangles),
               0.002 * sm::boundingBoxDiagonal(mesh->positions));
-  // No collapse adds a triangle that folds in the morph, and the repair takes some away: fewer
-  // fold than when the folds are not looked at (measured: 3 783 against 4 029, 177 repairs; with
-  // Eq. 6.5 alone, before its surface term, 4 875 against 5 293).
-  auto folding = [&](const sm::CommonMesh& m) {
-    int n = 0;
-    for (const auto& t : m.triangles) {
-      const sm::Vec3 b[3] = {al.placement.apply(m.positionB[t[0]]), al.placement.apply(m.positionB[t[1]]),
-                             al.placement.apply(m.positionB[t[2]])};
-      n += sm::foldsInMorph(m.positionA[t[0]], m.positionA[t[1]], m.positionA[t[2]], b[0], b[1], b[2]);
-    }
-    return n;
-  };
+  // No collapse adds a triangle that folds in the morph, and the repair and the slides take some
+  // away: fewer fold than when the folds are not looked at (measured: 2 336 against 4 036; 12
+  // repair collapses, then slides and flips 3 941 → 2 336).
+  auto folding = [&](const sm::CommonMesh& m) { return foldingTriangles(m, al.placement); };
   sm::CommonMesh blind = cm;
   sm::SimplifyOptions noFolds;
   noFolds.keepMorphUnfolded = false;
-  EXPECT_EQ(sm::simplifyCommonMesh(blind, pa, pb, al.placement, noFolds).foldsRepaired, 0);
+  const sm::SimplifyStats blindStats = sm::simplifyCommonMesh(blind, pa, pb, al.placement, noFolds);
+  EXPECT_EQ(blindStats.foldsRepaired, 0);
+  EXPECT_EQ(blindStats.slid.slides + blindStats.slid.flips, 0);
   const int foldsSeen = folding(simple), foldsBlind = folding(blind);
-  std::printf("default pair simplified: %d triangles fold in the morph (%d repairs), %d when blind to them\n", foldsSeen,
-              st.foldsRepaired, foldsBlind);
+  std::printf("default pair simplified: %d triangles fold in the morph (%d repairs, then %d → %d by %d slides and %d "
+              "flips), %d when blind to them\n",
+              foldsSeen, st.foldsRepaired, st.slid.foldsBefore, st.slid.foldsAfter, st.slid.slides, st.slid.flips, foldsBlind);
   EXPECT_GT(st.foldsRepaired, 0);
+  // The slides along the surfaces (fold_slide.h) take folds away that no collapse or flip did.
+  EXPECT_EQ(st.slid.foldsAfter, foldsSeen);
+  EXPECT_LT(st.slid.foldsAfter, st.slid.foldsBefore);
   EXPECT_LT(foldsSeen, 0.95 * foldsBlind);
   EXPECT_LT(foldsSeen, folding(cm));
 }
@@ -457,13 +465,8 @@ sm::SphereParameterization gridCube(int n, double scale) {
   return p;
 }
 
-}  // namespace
-
-// The simplification on a common mesh whose sides are two flat-faced cubes (B twice A's size):
-// every vertex inside a face or on an edge goes, the corners stay, the mesh stays one closed
-// genus-0 piece and both sides stay exactly the cubes.
-TEST(CommonSimplify, FlatFacesCollapseToTheCornersAndBothSidesStayExact) {
-  const sm::SphereParameterization pa = gridCube(6, 1), pb = gridCube(6, 2);
+// The common mesh of two sides with the same triangles: every corner at its own triangle's corner.
+sm::CommonMesh identityCommonMesh(const sm::SphereParameterization& pa, const sm::SphereParameterization& pb) {
   sm::CommonMesh cm;
   cm.positionA = pa.mesh.positions;
   cm.positionB = pb.mesh.positions;
@@ -474,6 +477,17 @@ TEST(CommonSimplify, FlatFacesCollapseToTheCornersAndBothSidesStayExact) {
       cm.cornerB.push_back({int(t), sm::Vec3::Unit(k)});
     }
   cm.trianglePair.assign(cm.triangles.size(), 0);
+  return cm;
+}
+
+}  // namespace
+
+// The simplification on a common mesh whose sides are two flat-faced cubes (B twice A's size):
+// every vertex inside a face or on an edge goes, the corners stay, the mesh stays one closed
+// genus-0 piece and both sides stay exactly the cubes.
+TEST(CommonSimplify, FlatFacesCollapseToTheCornersAndBothSidesStayExact) {
+  const sm::SphereParameterization pa = gridCube(6, 1), pb = gridCube(6, 2);
+  sm::CommonMesh cm = identityCommonMesh(pa, pb);
   const sm::SimplifyStats st = sm::simplifyCommonMesh(cm, pa, pb, sm::Similarity{});
   EXPECT_EQ(st.trianglesBefore, 6 * 2 * 36);
   EXPECT_EQ(st.seamVertices, 0);
@@ -487,5 +501,60 @@ TEST(CommonSimplify, FlatFacesCollapseToTheCornersAndBothSidesStayExact) {
     const sm::Vec3& w = cm.cornerA[c].weights;
     const sm::Vec3 at = w[0] * pa.mesh.positions[t[0]] + w[1] * pa.mesh.positions[t[1]] + w[2] * pa.mesh.positions[t[2]];
     EXPECT_LT((at - cm.positionA[cm.triangles[c / 3][c % 3]]).norm(), 1e-12);
+  }
+}
+
+// A vertex of B's side moved along a face of the cube, 1.4 grid cells past its neighbour, folds
+// the triangles around it in the morph (A's side is the cube as it is). Slides along the face undo
+// that: no fold is left, every vertex is still the point of its corners' SurfacePoints, B's side
+// is still the cube (flat there: within 1e-12) and the connectivity is the same.
+TEST(FoldSlide, AVertexPushedPastItsNeighbourOnAFaceSlidesBackAndUnfolds) {
+  const sm::SphereParameterization pa = gridCube(6, 1), pb = gridCube(6, 1);
+  sm::CommonMesh cm = identityCommonMesh(pa, pb);
+  const sm::Vec3 centre(0.5, 0.5, 1), pushed = centre + sm::Vec3(1.4 / 6, 0.1 / 6, 0);
+  const auto v = static_cast<int>(std::find_if(cm.positionB.begin(), cm.positionB.end(),
+                                               [&](const sm::Vec3& x) { return (x - centre).norm() < 1e-9; }) -
+                                  cm.positionB.begin());
+  ASSERT_LT(v, int(cm.positionB.size()));
+  // Where `pushed` lies on B's surface: the face z = 1 triangle that holds it.
+  sm::SurfacePoint at;
+  for (std::size_t t = 0; t < pb.mesh.triangles.size() && at.triangle < 0; ++t) {
+    const auto& [i, j, k] = pb.mesh.triangles[t];
+    const sm::Vec3 w = sm::planarBarycentric(pushed, pb.mesh.positions[i], pb.mesh.positions[j], pb.mesh.positions[k]);
+    const sm::Vec3 x = w[0] * pb.mesh.positions[i] + w[1] * pb.mesh.positions[j] + w[2] * pb.mesh.positions[k];
+    if ((x - pushed).norm() < 1e-12) at = {int(t), w};
+  }
+  ASSERT_GE(at.triangle, 0);
+  cm.positionB[v] = pushed;
+  for (std::size_t c = 0; c < cm.cornerB.size(); ++c)
+    if (cm.triangles[c / 3][c % 3] == v) cm.cornerB[c] = at;
+  const auto triangles = cm.triangles;
+  const int before = foldingTriangles(cm);
+  ASSERT_GT(before, 0);
+
+  const sm::FoldSlideStats st = sm::slideFoldingVertices(cm, pa, pb, sm::Similarity{});
+  EXPECT_EQ(st.foldsBefore, before);
+  EXPECT_EQ(st.foldsAfter, 0);
+  EXPECT_EQ(foldingTriangles(cm), 0);
+  EXPECT_GT(st.slides, 0);
+  // Only vertices of the folding triangles moved, and only along the face z = 1.
+  for (std::size_t w = 0; w < cm.positionB.size(); ++w) {
+    EXPECT_EQ(cm.positionA[w], pa.mesh.positions[w]);
+    if (cm.positionB[w] != pb.mesh.positions[w] && w != std::size_t(v)) {
+      EXPECT_NEAR(cm.positionB[w].z(), 1, 1e-12);
+      EXPECT_LT((cm.positionB[w] - pb.mesh.positions[w]).norm(), 1.0 / 6);
+    }
+  }
+  EXPECT_EQ(cm.triangles, triangles);
+  for (int side = 0; side < 2; ++side) {
+    const sm::Mesh& m = side == 0 ? pa.mesh : pb.mesh;
+    const auto& corners = side == 0 ? cm.cornerA : cm.cornerB;
+    const auto& x = side == 0 ? cm.positionA : cm.positionB;
+    for (std::size_t c = 0; c < corners.size(); ++c) {
+      const auto& t = m.triangles[corners[c].triangle];
+      const sm::Vec3& w = corners[c].weights;
+      EXPECT_LT((w[0] * m.positions[t[0]] + w[1] * m.positions[t[1]] + w[2] * m.positions[t[2]] - x[cm.triangles[c / 3][c % 3]]).norm(), 1e-12);
+    }
+    EXPECT_LT(sm::hausdorffDistance(x, cm.triangles, m.positions, m.triangles), 1e-12);
   }
 }

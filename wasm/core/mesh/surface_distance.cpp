@@ -89,6 +89,23 @@ double SurfaceDistance::distance(const Vec3& p) const {
   return std::sqrt(best2);
 }
 
+void SurfaceDistance::trianglesNear(const Vec3& p, double radius, std::vector<int>& out) const {
+  out.clear();
+  if (t_.empty()) return;
+  const auto lo = cellOf(p - Vec3::Constant(radius)), hi = cellOf(p + Vec3::Constant(radius));
+  for (int i = lo[0]; i <= hi[0]; ++i)
+    for (int j = lo[1]; j <= hi[1]; ++j)
+      for (int k = lo[2]; k <= hi[2]; ++k) {
+        const std::size_t cell = (std::size_t(i) * dims_[1] + j) * dims_[2] + k;
+        for (int q = start_[cell]; q < start_[cell + 1]; ++q) {
+          const auto& t = t_[items_[q]];
+          if ((closestPointOnTriangle(p, x_[t[0]], x_[t[1]], x_[t[2]]) - p).norm() <= radius) out.push_back(items_[q]);
+        }
+      }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+}
+
 namespace {
 
 double oneSided(std::span<const Vec3> x, std::span<const std::array<int, 3>> t, const SurfaceDistance& to) {

@@ -24,6 +24,11 @@ class SurfaceDistance {
   SurfaceDistance(std::span<const Vec3> positions, std::span<const std::array<int, 3>> triangles);
   /// Distance from p to the surface. Cost: the triangles in the cells searched.
   double distance(const Vec3& p) const;
+  /// The triangles with a point within `radius` of p, ascending, in `out`. Cost: the triangles
+  /// in the cells about the ball.
+  void trianglesNear(const Vec3& p, double radius, std::vector<int>& out) const;
+  const std::vector<Vec3>& positions() const { return x_; }
+  const std::vector<std::array<int, 3>>& triangles() const { return t_; }
 
  private:
   std::vector<Vec3> x_;

@@ -257,6 +257,28 @@ Vec3f cornerNormalAt(const Mesh& from, const SurfacePoint& at) {
 Vec2f cornerUVAt(const Mesh& from, const SurfacePoint& at) { return blendAt(from.cornerUVs, at); }
 Vec4f cornerColorAt(const Mesh& from, const SurfacePoint& at) { return blendAt(from.cornerColors, at); }
 
+bool sameCornerAttributes(const Mesh& m, const SurfacePoint& x, const SurfacePoint& y) {
+  if (m.triangleMaterial[x.triangle] != m.triangleMaterial[y.triangle]) return false;
+  if (m.hasUVs() && (cornerUVAt(m, x) - cornerUVAt(m, y)).cwiseAbs().maxCoeff() > 1e-6f) return false;
+  if (m.hasNormals() && cornerNormalAt(m, x).dot(cornerNormalAt(m, y)) < 1 - 1e-6f) return false;
+  if (m.hasColors() && (cornerColorAt(m, x) - cornerColorAt(m, y)).cwiseAbs().maxCoeff() > 1e-6f) return false;
+  return true;
+}
+
+std::vector<uint8_t> commonSeamVertices(const CommonMesh& mesh, const Mesh& a, const Mesh& b) {
+  const std::size_t V = mesh.positionA.size();
+  std::vector<uint8_t> seam(V, 0);
+  std::vector<int> first(V, -1);
+  for (std::size_t c = 0; c < 3 * mesh.triangles.size(); ++c) {
+    const int v = mesh.triangles[c / 3][c % 3];
+    if (first[v] < 0) first[v] = static_cast<int>(c);
+    else if (!sameCornerAttributes(a, mesh.cornerA[c], mesh.cornerA[first[v]]) ||
+             !sameCornerAttributes(b, mesh.cornerB[c], mesh.cornerB[first[v]]))
+      seam[v] = 1;
+  }
+  return seam;
+}
+
 CommonSide commonSide(const CommonMesh& mesh, Side side, const SphereParameterization& p) {
   const std::vector<Vec3>& positions = side == Side::A ? mesh.positionA : mesh.positionB;
   const std::vector<SurfacePoint>& corners = side == Side::A ? mesh.cornerA : mesh.cornerB;

@@ -20,6 +20,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <vector>
 
 #include "align/hierarchical_alignment.h"
@@ -82,6 +83,14 @@ CommonSide commonSide(const CommonMesh& mesh, Side side, const SphereParameteriz
 Vec3f cornerNormalAt(const Mesh& from, const SurfacePoint& at);
 Vec2f cornerUVAt(const Mesh& from, const SurfacePoint& at);
 Vec4f cornerColorAt(const Mesh& from, const SurfacePoint& at);
+
+/// Whether two corners at one point of `m` carry the same attributes as commonSide gives them
+/// (material, UVs, normal, colour): no seam between them there. Cost: O(1).
+bool sameCornerAttributes(const Mesh& m, const SurfacePoint& x, const SurfacePoint& y);
+
+/// Per vertex of `mesh`: 1 where its corners differ in attributes on either side (a seam of A,
+/// whose parameterization mesh is `a`, or of B's, `b`). Cost: O(F).
+std::vector<uint8_t> commonSeamVertices(const CommonMesh& mesh, const Mesh& a, const Mesh& b);
 
 /// The topology of the common mesh (one closed, manifold, genus-0 piece is expected).
 TopologyReport commonMeshTopology(const CommonMesh& mesh);

@@ -15,7 +15,8 @@ void SimplifyOptions::validate() const {
   if (!(maxError > 0 && maxError < 1)) throw InputError("simplify maxError must be in (0, 1)");
   if (!(maxNormalTurn > 0 && maxNormalTurn < 3.14159)) throw InputError("simplify maxNormalTurn must be in (0, π) rad");
   if (repairSweeps < 0) throw InputError("simplify repairSweeps must be >= 0");
-  if (!(maxFlipError > 0 && maxFlipError <= maxError)) throw InputError("simplify maxFlipError must be in (0, maxError]");
+  if (slideSweeps < 0) throw InputError("simplify slideSweeps must be >= 0");
+  if (!(slideMaxError > 0 && slideMaxError <= maxError)) throw InputError("simplify slideMaxError must be in (0, maxError]");
 }
 
 namespace {
@@ -35,41 +36,6 @@ void addPlane(Quadric& q, const Vec3& a, const Vec3& b, const Vec3& c) {
 double squaredDistances(const Quadric& q, const Vec3& x) {
   const Vec4 h(x.x(), x.y(), x.z(), 1);
   return std::max(0.0, h.dot(q * h));
-}
-
-// The distance between segments p0p1 and q0q1 (closest points clamped to both; Ericson, Real-Time
-// Collision Detection §5.1.9). What flipping the diagonal p0p1 of a quad to q0q1 moves its
-// surface by, at most.
-double segmentDistance(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec3& q1) {
-  const Vec3 d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
-  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
-  double s = 0, t = 0;
-  if (a <= 0 && e <= 0) return r.norm();
-  if (a <= 0) {
-    t = std::clamp(f / e, 0.0, 1.0);
-  } else {
-    const double c = d1.dot(r);
-    if (e <= 0) {
-      s = std::clamp(-c / a, 0.0, 1.0);
-    } else {
-      const double b = d1.dot(d2), denom = a * e - b * b;
-      s = denom > 0 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
-      t = (b * s + f) / e;
-      if (t < 0) t = 0, s = std::clamp(-c / a, 0.0, 1.0);
-      else if (t > 1) t = 1, s = std::clamp((b - c) / a, 0.0, 1.0);
-    }
-  }
-  return ((p0 + d1 * s) - (q0 + d2 * t)).norm();
-}
-
-// Whether two corners at one vertex carry the same attributes on a side whose parameterization
-// mesh is `m` (no seam between them there), as commonSide gives them.
-bool sameAttributes(const Mesh& m, const SurfacePoint& x, const SurfacePoint& y) {
-  if (m.triangleMaterial[x.triangle] != m.triangleMaterial[y.triangle]) return false;
-  if (m.hasUVs() && (cornerUVAt(m, x) - cornerUVAt(m, y)).cwiseAbs().maxCoeff() > 1e-6f) return false;
-  if (m.hasNormals() && cornerNormalAt(m, x).dot(cornerNormalAt(m, y)) < 1 - 1e-6f) return false;
-  if (m.hasColors() && (cornerColorAt(m, x) - cornerColorAt(m, y)).cwiseAbs().maxCoeff() > 1e-6f) return false;
-  return true;
 }
 
 struct Candidate {
@@ -105,17 +71,7 @@ SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization&
   };
 
   // Seams of either side lock their vertices.
-  std::vector<uint8_t> locked(V, 0);
-  {
-    std::vector<int> first(V, -1);
-    for (std::size_t c = 0; c < 3 * std::size_t(T); ++c) {
-      const int v = mesh.triangles[c / 3][c % 3];
-      if (first[v] < 0) first[v] = static_cast<int>(c);
-      else if (!sameAttributes(pa.mesh, mesh.cornerA[c], mesh.cornerA[first[v]]) ||
-               !sameAttributes(pb.mesh, mesh.cornerB[c], mesh.cornerB[first[v]]))
-        locked[v] = 1;
-    }
-  }
+  const std::vector<uint8_t> locked = commonSeamVertices(mesh, pa.mesh, pb.mesh);
   st.seamVertices = static_cast<int>(std::count(locked.begin(), locked.end(), 1));
 
   std::vector<Quadric> q[2] = {std::vector<Quadric>(V, Quadric::Zero()), std::vector<Quadric>(V, Quadric::Zero())};
@@ -229,61 +185,7 @@ SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization&
   }
 
   // Repair: a triangle that still folds somewhere in the morph loses an edge, if a collapse
-  // within the error bounds leaves fewer folds around it, or else has an edge flipped, if the
-  // flip stays within them and leaves fewer folds in the pair.
-  auto opposite = [&](int t, int p, int q) {  // the live triangle across edge p→q of t
-    for (int o : around[q])
-      if (o != t && !removed[o]) {
-        const auto& tri = mesh.triangles[o];
-        for (int k = 0; k < 3; ++k)
-          if (tri[k] == q && tri[(k + 1) % 3] == p) return o;
-      }
-    return -1;
-  };
-  auto flip = [&](int t, int k) {
-    const std::array<int, 3> one = mesh.triangles[t];
-    const int p = one[k], qv = one[(k + 1) % 3], r = one[(k + 2) % 3];
-    const int t2 = opposite(t, p, qv);
-    if (t2 < 0 || mesh.trianglePair[t2] != mesh.trianglePair[t]) return false;
-    const std::array<int, 3> two = mesh.triangles[t2];
-    const int k2 = static_cast<int>(std::find(two.begin(), two.end(), qv) - two.begin());
-    // No seam along p–q: the two triangles' corners at p agree on both sides, and at q.
-    const int pInT = 3 * t + k, qInT = 3 * t + (k + 1) % 3, qInT2 = 3 * t2 + k2, pInT2 = 3 * t2 + (k2 + 1) % 3;
-    if (!sameAttributes(pa.mesh, mesh.cornerA[pInT], mesh.cornerA[pInT2]) ||
-        !sameAttributes(pa.mesh, mesh.cornerA[qInT], mesh.cornerA[qInT2]) ||
-        !sameAttributes(pb.mesh, mesh.cornerB[pInT], mesh.cornerB[pInT2]) ||
-        !sameAttributes(pb.mesh, mesh.cornerB[qInT], mesh.cornerB[qInT2]))
-      return false;
-    const int s = two[(k2 + 2) % 3];
-    if (s == r) return false;
-    ring(r, ringU);
-    if (std::binary_search(ringU.begin(), ringU.end(), s)) return false;  // r–s is an edge already
-    const std::array<int, 3> n1 = {p, s, r}, n2 = {s, qv, r};
-    for (int side = 0; side < 2; ++side) {
-      const auto& x = side == 0 ? mesh.positionA : mesh.positionB;
-      if (segmentDistance(x[p], x[qv], x[r], x[s]) > options.maxFlipError * diag[side]) return false;
-      for (const auto& nt : {n1, n2})
-        for (const auto& ot : {one, two})
-          if (!keeps(side, ot, nt)) return false;
-    }
-    if (folds(n1) + folds(n2) >= folds(one) + folds(two)) return false;
-    const SurfacePoint cornerA[4] = {mesh.cornerA[3 * t + k], mesh.cornerA[3 * t + (k + 1) % 3],
-                                     mesh.cornerA[3 * t + (k + 2) % 3], mesh.cornerA[3 * t2 + (k2 + 2) % 3]};
-    const SurfacePoint cornerB[4] = {mesh.cornerB[3 * t + k], mesh.cornerB[3 * t + (k + 1) % 3],
-                                     mesh.cornerB[3 * t + (k + 2) % 3], mesh.cornerB[3 * t2 + (k2 + 2) % 3]};
-    const int order1[3] = {0, 3, 2}, order2[3] = {3, 1, 2};  // p s r, s q r
-    for (int c = 0; c < 3; ++c) {
-      mesh.cornerA[3 * t + c] = cornerA[order1[c]], mesh.cornerB[3 * t + c] = cornerB[order1[c]];
-      mesh.cornerA[3 * t2 + c] = cornerA[order2[c]], mesh.cornerB[3 * t2 + c] = cornerB[order2[c]];
-    }
-    mesh.triangles[t] = n1;
-    mesh.triangles[t2] = n2;
-    std::erase(around[qv], t);
-    std::erase(around[p], t2);
-    around[s].push_back(t);
-    around[r].push_back(t2);
-    return true;
-  };
+  // within the error bounds leaves fewer folds around it.
   for (int sweep = 0; options.keepMorphUnfolded && sweep < options.repairSweeps; ++sweep) {
     int repaired = 0;
     for (int t = 0; t < T; ++t) {
@@ -293,7 +195,6 @@ SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization&
         const int i = mesh.triangles[t][k], j = mesh.triangles[t][(k + 1) % 3];
         done = (cost(i, j) <= 1 && collapse(i, j, true)) || (cost(j, i) <= 1 && collapse(j, i, true));
       }
-      for (int k = 0; k < 3 && !done; ++k) done = flip(t, k);
       repaired += done;
     }
     st.foldsRepaired += repaired;
@@ -325,6 +226,13 @@ SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization&
   }
   out.seconds = mesh.seconds;
   mesh = std::move(out);
+  if (options.keepMorphUnfolded && options.slideSweeps > 0) {
+    FoldSlideOptions slide;
+    slide.maxError = options.slideMaxError;
+    slide.maxNormalTurn = options.maxNormalTurn;
+    slide.sweeps = options.slideSweeps;
+    st.slid = slideFoldingVertices(mesh, pa, pb, placement, slide);
+  }
   st.trianglesAfter = static_cast<int>(mesh.triangles.size());
   st.verticesAfter = static_cast<int>(mesh.positionA.size());
   st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();

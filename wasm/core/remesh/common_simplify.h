@@ -22,12 +22,14 @@
 // tangent frame by 90–180° with an anisotropy of 10–100). A collapse, though, averages such maps,
 // and can fold a triangle that was not folding: no collapse may leave more folding triangles
 // around its vertex than before. Then repair sweeps try, on each triangle still folding, the
-// collapse of one of its edges (within the same bounds) or the flip of one (its diagonals at most
-// `maxFlipError` apart on both sides, no seam along it), where that leaves fewer folds.
+// collapse of one of its edges (within the same bounds) where that leaves fewer folds. Last, on
+// the simplified mesh, the vertices of the triangles still folding slide along the surfaces, and
+// their edges flip (fold_slide.h): there the correspondence itself changes.
 #pragma once
 
 #include "pairing/placement.h"
 #include "remesh/common_mesh.h"
+#include "remesh/fold_slide.h"
 
 namespace sm {
 
@@ -35,16 +37,20 @@ struct SimplifyOptions {
   double maxError = 0.002;     // of each side's bounding-box diagonal, > 0
   double maxNormalTurn = 1.0;  // rad, in (0, π): how far a triangle's normal may turn per collapse
   /// No collapse adds a triangle that folds in the morph (inverted at some u in (0, 1) with B
-  /// placed, morph_metrics.h), and afterwards up to repairSweeps sweeps collapse or flip edges of
-  /// the triangles that still fold, within the same bounds, where that leaves fewer folds.
+  /// placed, morph_metrics.h), and afterwards up to repairSweeps sweeps collapse edges of the
+  /// triangles that still fold, within the same bounds, where that leaves fewer folds.
   bool keepMorphUnfolded = true;
   int repairSweeps = 4;  // >= 0
-  /// How far a repair flip may move the surface (the distance between the quad's two diagonals),
-  /// of the diagonal, in (0, maxError]: on top of what the collapses moved it, so a part of the
-  /// budget (with all of it, the default pair's sides ended 0.21 % off). On the default pair:
-  /// 0.0002 left 3 857 triangles folding (104 repairs) and 0.0006 3 783 (177), both at Hausdorff
-  /// 0.098 % / 0.077 %; 0.001 took the B side to 0.17 %.
-  double maxFlipError = 0.0006;
+  /// Then, with keepMorphUnfolded, the vertices of the triangles that still fold slide along
+  /// either side's surface, and their edges flip (fold_slide.h), for this many sweeps (0: none),
+  /// within maxNormalTurn and slideMaxError of the diagonal, in (0, maxError]: a quarter of the
+  /// budget is kept back, as the slides hold the bound on their own samples of the surface and
+  /// the figure samples the character's mesh. Simplified, most inverted before → after,
+  /// hierarchical / piece-wise: cesium_man↔biped 238 → 130 / 442 → 209, quadruped↔fox 76 → 20 /
+  /// 68 → 26, fox↔husky 1 243 → 754 / 1 328 → 756, quadruped↔hexapod 3 672 → 1 861 / 4 491 →
+  /// 2 586; ε(½) up by at most 0.0014; Hausdorff at most 0.168 % of the diagonal.
+  int slideSweeps = 8;
+  double slideMaxError = 0.0015;
   /// Throws InputError naming the first option out of range.
   void validate() const;
 };
@@ -53,7 +59,8 @@ struct SimplifyStats {
   int trianglesBefore = 0, trianglesAfter = 0;
   int verticesBefore = 0, verticesAfter = 0;
   int seamVertices = 0;  // kept because they lie on a seam
-  int foldsRepaired = 0;  // edges collapsed or flipped by the repair sweeps
+  int foldsRepaired = 0;  // edges collapsed by the repair sweeps
+  FoldSlideStats slid;    // the slides and flips after them (fold_slide.h)
   double seconds = 0;
 };
 

@@ -1,0 +1,435 @@
+#include "remesh/fold_slide.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <initializer_list>
+#include <numbers>
+#include <tuple>
+
+#include "common/error.h"
+#include "mesh/surface_distance.h"
+#include "mesh/weld.h"
+#include "remesh/morph_metrics.h"
+
+namespace sm {
+
+void FoldSlideOptions::validate() const {
+  if (!(maxError > 0 && maxError < 1)) throw InputError("fold slide maxError must be in (0, 1)");
+  if (!(maxNormalTurn > 0 && maxNormalTurn < std::numbers::pi)) throw InputError("fold slide maxNormalTurn must be in (0, π) rad");
+  if (!(margin > 0 && margin <= 1)) throw InputError("fold slide margin must be in (0, 1]");
+  if (directions < 1) throw InputError("fold slide directions must be >= 1");
+  if (sweeps < 0) throw InputError("fold slide sweeps must be >= 0");
+}
+
+namespace {
+
+double segmentPointDistance(const Vec3& q, const Vec3& r, const Vec3& p) {
+  const Vec3 d = r - q;
+  const double t = d.squaredNorm() > 0 ? std::clamp((p - q).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
+  return (q + t * d - p).norm();
+}
+
+// The Hausdorff samples of triangle (a, b, c), as hausdorffDistance takes them.
+std::array<Vec3, 7> samplesOf(const Vec3& a, const Vec3& b, const Vec3& c) {
+  return {a, b, c, 0.5 * (a + b), 0.5 * (b + c), 0.5 * (c + a), (a + b + c) / 3};
+}
+
+// One side's surface: its mesh, exact distances to it, and per corner 3t + k the triangle across
+// t's edge t[k] → t[k + 1] where no seam separates the two (−1 on a seam, an open or non-manifold
+// edge, or between triangles that disagree in orientation).
+struct Surface {
+  const Mesh& mesh;
+  SurfaceDistance exact;
+  std::vector<int> across;
+  std::vector<int> mark, seen;  // per triangle: the last `reach` that took it, that looked at it
+  int visit = 0;
+
+  explicit Surface(const Mesh& m)
+      : mesh(m), exact(m.positions, m.triangles), across(3 * m.triangles.size(), -1), mark(m.triangles.size(), -1),
+        seen(m.triangles.size(), -1) {
+    std::vector<std::tuple<int, int, int>> edges;  // (low end, high end, corner)
+    edges.reserve(across.size());
+    for (std::size_t c = 0; c < across.size(); ++c) {
+      const int i = m.triangles[c / 3][c % 3], j = m.triangles[c / 3][(c + 1) % 3];
+      edges.emplace_back(std::min(i, j), std::max(i, j), static_cast<int>(c));
+    }
+    std::sort(edges.begin(), edges.end());
+    auto sameEdge = [&](std::size_t e, std::size_t f) {
+      return std::get<0>(edges[e]) == std::get<0>(edges[f]) && std::get<1>(edges[e]) == std::get<1>(edges[f]);
+    };
+    for (std::size_t e = 0; e + 1 < edges.size(); ++e) {
+      if (!sameEdge(e, e + 1) || (e + 2 < edges.size() && sameEdge(e, e + 2)) || (e > 0 && sameEdge(e - 1, e))) continue;
+      const int c1 = std::get<2>(edges[e]), c2 = std::get<2>(edges[e + 1]);
+      if (continuous(c1, c2)) across[c1] = c2 / 3, across[c2] = c1 / 3;
+    }
+  }
+
+  // Whether the triangles of corners c1 and c2, on one edge the opposite ways, agree in their
+  // corners' attributes at both of its ends.
+  bool continuous(int c1, int c2) const {
+    const auto &one = mesh.triangles[c1 / 3], &two = mesh.triangles[c2 / 3];
+    if (two[c2 % 3] == one[c1 % 3]) return false;  // the same way round
+    for (int end = 0; end < 2; ++end) {
+      const int k1 = (c1 % 3 + end) % 3;
+      const auto k2 = static_cast<int>(std::find(two.begin(), two.end(), one[k1]) - two.begin());
+      if (!sameCornerAttributes(mesh, {c1 / 3, Vec3::Unit(k1)}, {c2 / 3, Vec3::Unit(k2)})) return false;
+    }
+    return true;
+  }
+
+  Vec3 corner(int t, int k) const { return mesh.positions[mesh.triangles[t][k]]; }
+  Vec3 at(const SurfacePoint& s) const {
+    return s.weights[0] * corner(s.triangle, 0) + s.weights[1] * corner(s.triangle, 1) + s.weights[2] * corner(s.triangle, 2);
+  }
+  Vec3 unitNormal(int t) const { return (corner(t, 1) - corner(t, 0)).cross(corner(t, 2) - corner(t, 0)).normalized(); }
+
+  // The triangles reached from `seeds` across edges without a seam, each within `radius` of p,
+  // in `out` (at most `cap` of them).
+  void reach(const std::vector<int>& seeds, const Vec3& p, double radius, std::size_t cap, std::vector<int>& out) {
+    ++visit;
+    out.clear();
+    for (int t : seeds)
+      if (mark[t] != visit) mark[t] = seen[t] = visit, out.push_back(t);
+    for (std::size_t n = 0; n < out.size() && out.size() < cap; ++n)
+      for (int k = 0; k < 3; ++k) {
+        const int o = across[3 * out[n] + k];
+        if (o < 0 || seen[o] == visit) continue;
+        seen[o] = visit;
+        if ((closestPointOnTriangle(p, corner(o, 0), corner(o, 1), corner(o, 2)) - p).norm() <= radius)
+          mark[o] = visit, out.push_back(o);
+      }
+  }
+
+  // The point nearest to q of the triangles that the last `reach` got to, given one of them
+  // within `within` of q (`scratch`: room for the candidates).
+  SurfacePoint nearestReached(const Vec3& q, double within, std::vector<int>& scratch) const {
+    exact.trianglesNear(q, within, scratch);
+    SurfacePoint best;
+    double least = INFINITY;
+    for (int t : scratch) {
+      if (mark[t] != visit) continue;
+      const Vec3 y = closestPointOnTriangle(q, corner(t, 0), corner(t, 1), corner(t, 2));
+      if (const double d = (y - q).squaredNorm(); d < least)
+        least = d, best = {t, planarBarycentric(y, corner(t, 0), corner(t, 1), corner(t, 2))};
+    }
+    return best;
+  }
+};
+
+// How a place is judged: the folding triangles, then Σ (τ − m)² over those whose fold margin m
+// is below τ.
+struct Score {
+  int folds = 0;
+  double penalty = 0;
+  bool beats(const Score& o) const { return folds < o.folds || (folds == o.folds && penalty < o.penalty * (1 - 1e-9)); }
+};
+
+}  // namespace
+
+FoldSlideStats slideFoldingVertices(CommonMesh& mesh, const SphereParameterization& pa,
+                                    const SphereParameterization& pb, const Similarity& placement,
+                                    const FoldSlideOptions& options) {
+  options.validate();
+  const auto started = std::chrono::steady_clock::now();
+  const int V = static_cast<int>(mesh.positionA.size()), T = static_cast<int>(mesh.triangles.size());
+  std::vector<Vec3>* x[2] = {&mesh.positionA, &mesh.positionB};
+  std::vector<SurfacePoint>* corners[2] = {&mesh.cornerA, &mesh.cornerB};
+  Surface surface[2] = {Surface(pa.mesh), Surface(pb.mesh)};
+  const double diag[2] = {boundingBoxDiagonal(mesh.positionA), boundingBoxDiagonal(mesh.positionB)};
+  const double bound[2] = {options.maxError * diag[0], options.maxError * diag[1]};
+  const double tiny[2] = {1e-14 * diag[0] * diag[0], 1e-14 * diag[1] * diag[1]};
+  const double cosTurn = std::cos(options.maxNormalTurn), tau = options.margin;
+  const std::vector<uint8_t> seam = commonSeamVertices(mesh, pa.mesh, pb.mesh);
+  std::vector<Vec3> placedB;
+  placedB.reserve(V);
+  for (const Vec3& p : mesh.positionB) placedB.push_back(placement.apply(p));
+  std::vector<std::vector<int>> around(V);  // a vertex's corners 3t + k
+  for (int c = 0; c < 3 * T; ++c) around[mesh.triangles[c / 3][c % 3]].push_back(c);
+
+  const auto& a = mesh.positionA;
+  auto foldsOf = [&](const std::array<int, 3>& t) {
+    const auto& [i, j, k] = t;
+    return int(foldsInMorph(a[i], a[j], a[k], placedB[i], placedB[j], placedB[k]));
+  };
+  auto folds = [&](int t) { return foldsOf(mesh.triangles[t]) != 0; };
+  auto penaltyOf = [&](const std::array<int, 3>& t) {
+    const auto& [i, j, k] = t;
+    const double m = morphFoldMargin(a[i], a[j], a[k], placedB[i], placedB[j], placedB[k], tau);
+    return m < tau ? (tau - m) * (tau - m) : 0.0;
+  };
+  auto add = [&](Score& s, const std::array<int, 3>& t) { s.folds += foldsOf(t), s.penalty += penaltyOf(t); };
+  // v's triangles' score where it may beat `best`; else only a fold count above best's (the folds
+  // first: the margins cost more).
+  auto scoreAround = [&](int v, const Score& best) {
+    Score s;
+    for (int c : around[v])
+      if ((s.folds += foldsOf(mesh.triangles[c / 3])) > best.folds) return s;
+    for (int c : around[v]) s.penalty += penaltyOf(mesh.triangles[c / 3]);
+    return s;
+  };
+  // The least cosine between triangle `t` (its corners `at`) on side s and the surface under
+  // each corner; −2 if it degenerates.
+  auto leastCosine = [&](int s, const std::array<int, 3>& t, const SurfacePoint* const at[3]) {
+    const auto& X = *x[s];
+    const Vec3 n = (X[t[1]] - X[t[0]]).cross(X[t[2]] - X[t[0]]);
+    const double length = n.norm();
+    if (!(length > tiny[s])) return -2.0;
+    double least = 1;
+    for (int k = 0; k < 3; ++k) least = std::min(least, n.dot(surface[s].unitNormal(at[k]->triangle)) / length);
+    return least;
+  };
+  auto distanceToTriangles = [&](int s, std::initializer_list<std::array<int, 3>> tris, const Vec3& p) {
+    const auto& X = *x[s];
+    double least = INFINITY;
+    for (const auto& [i, j, k] : tris) least = std::min(least, (closestPointOnTriangle(p, X[i], X[j], X[k]) - p).norm());
+    return least;
+  };
+  auto distanceToStar = [&](int s, int v, const Vec3& p) {
+    double least = INFINITY;
+    for (int c : around[v]) least = std::min(least, distanceToTriangles(s, {mesh.triangles[c / 3]}, p));
+    return least;
+  };
+
+  std::vector<int> seeds, reach, near, scratch, neighbourhood;
+  // The triangles with a corner at one of `vertices`' ring (what may cover what they uncover).
+  auto collectNeighbourhood = [&](std::initializer_list<int> vertices) {
+    neighbourhood.clear();
+    for (int v : vertices)
+      for (int c : around[v])
+        for (int w : mesh.triangles[c / 3])
+          for (int c2 : around[w]) neighbourhood.push_back(c2 / 3);
+    std::sort(neighbourhood.begin(), neighbourhood.end());
+    neighbourhood.erase(std::unique(neighbourhood.begin(), neighbourhood.end()), neighbourhood.end());
+  };
+  auto neighbourhoodCovers = [&](int s, const Vec3& p) {
+    const auto& X = *x[s];
+    for (int t : neighbourhood) {
+      const auto& [i, j, k] = mesh.triangles[t];
+      if ((closestPointOnTriangle(p, X[i], X[j], X[k]) - p).norm() <= bound[s]) return true;
+    }
+    return false;
+  };
+  std::vector<Vec3> covered;
+  std::vector<double> cosNow;
+  // The surface's samples that `within` covers, of the surface triangles within `radius` of p.
+  // Denser than Hausdorff's (a 4 × 4 grid and the centroid): the character's own mesh, whose
+  // samples the figure takes, is coarser than this one (segmentation refined it), and its samples
+  // lie between these. Only samples in the box [lo, hi] are looked at.
+  auto collectCovered = [&](int s, const Vec3& p, double radius, const Vec3& lo, const Vec3& hi, auto&& within) {
+    covered.clear();
+    surface[s].exact.trianglesNear(p, radius, near);
+    auto look = [&](const Vec3& w) {
+      if ((w.array() >= lo.array()).all() && (w.array() <= hi.array()).all() && within(w)) covered.push_back(w);
+    };
+    for (int t : near) {
+      const Vec3 q0 = surface[s].corner(t, 0), q1 = surface[s].corner(t, 1), q2 = surface[s].corner(t, 2);
+      if ((q0.cwiseMax(q1).cwiseMax(q2).array() < lo.array()).any() || (q0.cwiseMin(q1).cwiseMin(q2).array() > hi.array()).any())
+        continue;
+      for (int i = 0; i <= 4; ++i)
+        for (int j = 0; i + j <= 4; ++j) look((i * q0 + j * q1 + (4 - i - j) * q2) / 4);
+      look((q0 + q1 + q2) / 3);
+    }
+  };
+  // The box of `vertices` on side s, grown by the bound.
+  auto boxOf = [&](int s, std::initializer_list<int> vertices, Vec3& lo, Vec3& hi) {
+    lo = Vec3::Constant(INFINITY), hi = Vec3::Constant(-INFINITY);
+    for (int w : vertices) lo = lo.cwiseMin((*x[s])[w]), hi = hi.cwiseMax((*x[s])[w]);
+    lo.array() -= bound[s], hi.array() += bound[s];
+  };
+
+  // Moves v to its best allowed place on either side (see the header), if that beats where it
+  // is; returns whether it moved.
+  const double radii[] = {0.1, 0.2, 0.35, 0.5, 0.7};
+  auto slide = [&](int v) {
+    Score best = scoreAround(v, Score{.folds = 1 << 30});
+    int bestSide = -1;
+    SurfacePoint bestAt;
+    for (int s = 0; s < 2; ++s) {
+      std::vector<Vec3>& X = *x[s];
+      const Vec3 p = X[v];
+      Vec3 n = Vec3::Zero();
+      double sum = 0, longest = 0, height = INFINITY;  // height: to the nearest opposite edge
+      seeds.clear();
+      for (int c : around[v]) {
+        const auto& tri = mesh.triangles[c / 3];
+        const Vec3 &q = X[tri[(c + 1) % 3]], &r = X[tri[(c + 2) % 3]];
+        n += (q - p).cross(r - p);
+        sum += (q - p).norm();
+        longest = std::max({longest, (q - p).norm(), (r - p).norm()});
+        height = std::min(height, segmentPointDistance(q, r, p));
+        seeds.push_back((*corners[s])[c].triangle);
+      }
+      if (!(n.norm() > tiny[s]) || !(longest > 0)) continue;
+      n.normalize();
+      const double mean = sum / double(around[v].size());
+      surface[s].reach(seeds, p, longest + bound[s], 4096, reach);
+      Vec3 lo = p, hi = p;
+      for (int c : around[v])
+        for (int w : mesh.triangles[c / 3]) lo = lo.cwiseMin(X[w]), hi = hi.cwiseMax(X[w]);
+      lo.array() -= bound[s], hi.array() += bound[s];
+      collectCovered(s, p, longest + bound[s], lo, hi, [&](const Vec3& w) { return distanceToStar(s, v, w) <= bound[s]; });
+      covered.push_back(p);
+      // What the triangles about the star, which do not move, cover stays covered.
+      collectNeighbourhood({v});
+      std::erase_if(neighbourhood, [&](int t) { return std::find(mesh.triangles[t].begin(), mesh.triangles[t].end(), v) != mesh.triangles[t].end(); });
+      std::erase_if(covered, [&](const Vec3& w) { return neighbourhoodCovers(s, w); });
+      cosNow.clear();
+      for (int c : around[v]) {
+        const auto& C = *corners[s];
+        const SurfacePoint* at[3] = {&C[c - c % 3], &C[c - c % 3 + 1], &C[c - c % 3 + 2]};
+        cosNow.push_back(leastCosine(s, mesh.triangles[c / 3], at));
+      }
+      const Vec3 e1 = n.unitOrthogonal(), e2 = n.cross(e1);
+      for (int ring = 0; ring < 10; ++ring)
+        for (int d = 0; d < options.directions; ++d) {
+          // Rings at shares of the distance to the nearest opposite edge, then of the mean edge.
+          const double r = radii[ring % 5] * (ring < 5 ? height : mean);
+          const double phi = 2 * std::numbers::pi * (d + 0.5 * (ring % 2)) / options.directions;
+          // p, a reached point, is r from the candidate: the nearest is no further.
+          const SurfacePoint to = surface[s].nearestReached(p + r * (std::cos(phi) * e1 + std::sin(phi) * e2), r * (1 + 1e-9), scratch);
+          if (to.triangle < 0) continue;
+          const Vec3 y = surface[s].at(to);
+          if (!((y - p).norm() > 1e-9 * mean)) continue;
+          X[v] = y;
+          if (s == 1) placedB[v] = placement.apply(y);
+          bool allowed = true;
+          for (std::size_t n2 = 0; n2 < around[v].size() && allowed; ++n2) {
+            const int c = around[v][n2];
+            const auto& C = *corners[s];
+            const SurfacePoint* at[3] = {&C[c - c % 3], &C[c - c % 3 + 1], &C[c - c % 3 + 2]};
+            at[c % 3] = &to;
+            allowed = leastCosine(s, mesh.triangles[c / 3], at) >= std::min(cosTurn, cosNow[n2]);
+          }
+          const Score here = allowed ? scoreAround(v, best) : best;
+          if (allowed && here.beats(best)) {
+            // Within the bound: what moved (the edges at v, the centroids) from the surface, and
+            // the covered samples from v's triangles.
+            for (std::size_t n2 = 0; n2 < around[v].size() && allowed; ++n2) {
+              const int c = around[v][n2];
+              const auto& tri = mesh.triangles[c / 3];
+              const Vec3 &q = X[tri[(c + 1) % 3]], &r2 = X[tri[(c + 2) % 3]];
+              for (const Vec3& sample : {Vec3(0.5 * (y + q)), Vec3(0.5 * (y + r2)), Vec3((y + q + r2) / 3)})
+                allowed = allowed && surface[s].exact.distance(sample) <= bound[s];
+            }
+            for (std::size_t w = 0; w < covered.size() && allowed; ++w)
+              allowed = distanceToStar(s, v, covered[w]) <= bound[s];
+            if (allowed) best = here, bestSide = s, bestAt = to;
+          }
+          X[v] = p;
+          if (s == 1) placedB[v] = placement.apply(p);
+        }
+    }
+    if (bestSide < 0) return false;
+    (*x[bestSide])[v] = surface[bestSide].at(bestAt);
+    if (bestSide == 1) placedB[v] = placement.apply(mesh.positionB[v]);
+    for (int c : around[v]) (*corners[bestSide])[c] = bestAt;
+    return true;
+  };
+
+  // The triangle across t's edge p→q (the one with q→p), −1 if none.
+  auto opposite = [&](int t, int p, int q) {
+    for (int c : around[q])
+      if (c / 3 != t && mesh.triangles[c / 3][(c % 3 + 1) % 3] == p) return c / 3;
+    return -1;
+  };
+  // Flips t's edge k (p→q) to the quad's other diagonal r–s if that is allowed on both sides as
+  // a slide is (no seam along p–q, no turn against the surface, within the bound) and beats the
+  // two triangles as they are; returns whether it did.
+  auto flip = [&](int t, int k) {
+    const std::array<int, 3> one = mesh.triangles[t];
+    const int p = one[k], q = one[(k + 1) % 3], r = one[(k + 2) % 3];
+    const int t2 = opposite(t, p, q);
+    if (t2 < 0 || mesh.trianglePair[t2] != mesh.trianglePair[t]) return false;
+    const std::array<int, 3> two = mesh.triangles[t2];
+    const int k2 = static_cast<int>(std::find(two.begin(), two.end(), q) - two.begin());
+    const int s = two[(k2 + 2) % 3];
+    if (s == r) return false;
+    for (int c : around[r])
+      if (std::find(mesh.triangles[c / 3].begin(), mesh.triangles[c / 3].end(), s) != mesh.triangles[c / 3].end())
+        return false;  // r–s is an edge already
+    const int cp = 3 * t + k, cq = 3 * t + (k + 1) % 3, cr = 3 * t + (k + 2) % 3;
+    const int cq2 = 3 * t2 + k2, cp2 = 3 * t2 + (k2 + 1) % 3, cs = 3 * t2 + (k2 + 2) % 3;
+    const std::array<int, 3> n1 = {p, s, r}, n2 = {s, q, r};
+    Score before, after;
+    add(before, one), add(before, two), add(after, n1), add(after, n2);
+    if (!after.beats(before)) return false;
+    collectNeighbourhood({p, q, r, s});
+    std::erase_if(neighbourhood, [&](int o) { return o == t || o == t2; });
+    for (int side = 0; side < 2; ++side) {
+      const auto& C = *corners[side];
+      const Mesh& m = surface[side].mesh;
+      if (!sameCornerAttributes(m, C[cp], C[cp2]) || !sameCornerAttributes(m, C[cq], C[cq2])) return false;
+      const SurfacePoint *atOne[3] = {&C[cp], &C[cq], &C[cr]}, *atTwo[3] = {&C[cq2], &C[cp2], &C[cs]};
+      const SurfacePoint *at1[3] = {&C[cp], &C[cs], &C[cr]}, *at2[3] = {&C[cs], &C[cq], &C[cr]};
+      const double was = std::min(leastCosine(side, one, atOne), leastCosine(side, {q, p, s}, atTwo));
+      if (std::min(leastCosine(side, n1, at1), leastCosine(side, n2, at2)) < std::min(cosTurn, was)) return false;
+      const auto& X = *x[side];
+      for (const Vec3& y : {Vec3(0.5 * (X[r] + X[s])), Vec3((X[p] + X[s] + X[r]) / 3), Vec3((X[s] + X[q] + X[r]) / 3)})
+        if (!(surface[side].exact.distance(y) <= bound[side])) return false;
+      const Vec3 centre = 0.25 * (X[p] + X[q] + X[r] + X[s]);
+      double radius = 0;
+      for (int w : {p, q, r, s}) radius = std::max(radius, (X[w] - centre).norm());
+      Vec3 lo, hi;
+      boxOf(side, {p, q, r, s}, lo, hi);
+      collectCovered(side, centre, radius + bound[side], lo, hi,
+                     [&](const Vec3& w) { return distanceToTriangles(side, {one, two}, w) <= bound[side]; });
+      for (const Vec3& w : covered)
+        if (!(distanceToTriangles(side, {n1, n2}, w) <= bound[side]) && !neighbourhoodCovers(side, w))
+          return false;  // (the neighbourhood last: the new pair covers most)
+    }
+    const int from1[3] = {cp, cs, cr}, from2[3] = {cs, cq, cr};  // p s r, s q r
+    SurfacePoint ca[6], cb[6];
+    for (int c = 0; c < 3; ++c) {
+      ca[c] = mesh.cornerA[from1[c]], cb[c] = mesh.cornerB[from1[c]];
+      ca[3 + c] = mesh.cornerA[from2[c]], cb[3 + c] = mesh.cornerB[from2[c]];
+    }
+    for (int w : {p, q, r, s}) std::erase_if(around[w], [&](int c) { return c / 3 == t || c / 3 == t2; });
+    mesh.triangles[t] = n1, mesh.triangles[t2] = n2;
+    for (int c = 0; c < 3; ++c) {
+      mesh.cornerA[3 * t + c] = ca[c], mesh.cornerB[3 * t + c] = cb[c];
+      mesh.cornerA[3 * t2 + c] = ca[3 + c], mesh.cornerB[3 * t2 + c] = cb[3 + c];
+      around[n1[c]].push_back(3 * t + c);
+      around[n2[c]].push_back(3 * t2 + c);
+    }
+    return true;
+  };
+
+  // A vertex's slide depends only on its triangles: one that failed is tried again only after one
+  // of them changed (`touched` after `failed`, on one clock).
+  std::vector<long> failed(V, -1), touched(V, 0);
+  long clock = 0;
+  auto touch = [&](std::initializer_list<int> vertices) {
+    ++clock;
+    for (int v : vertices)
+      for (int c : around[v])
+        for (int w : mesh.triangles[c / 3]) touched[w] = clock;
+  };
+
+  FoldSlideStats st;
+  std::vector<int> folding;
+  for (int sweep = 0; sweep <= options.sweeps; ++sweep) {
+    folding.clear();
+    for (int t = 0; t < T; ++t)
+      if (folds(t)) folding.push_back(t);
+    if (sweep == 0) st.foldsBefore = static_cast<int>(folding.size());
+    st.foldsAfter = static_cast<int>(folding.size());
+    if (sweep == options.sweeps || folding.empty()) break;
+    int changed = 0;
+    for (int t : folding) {
+      for (int k = 0; k < 3 && folds(t); ++k) {
+        const int v = mesh.triangles[t][k];
+        if (seam[v] || failed[v] > touched[v]) continue;  // nothing about it changed since it last failed
+        if (slide(v)) ++st.slides, ++changed, touch({v});
+        else failed[v] = ++clock;
+      }
+      for (int k = 0; k < 3 && folds(t); ++k)
+        if (const auto was = mesh.triangles[t]; flip(t, k)) ++st.flips, ++changed, touch({was[0], was[1], was[2], mesh.triangles[t][1]});
+    }
+    if (changed == 0) break;
+  }
+  st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return st;
+}
+
+}  // namespace sm

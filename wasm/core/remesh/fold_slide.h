@@ -1,0 +1,67 @@
+// The last repair of the simplified common mesh's folds (issue 6, item 5): a vertex of a triangle
+// that still folds slides along one side's surface, or one of its edges flips.
+//
+// Collapses and flips (common_simplify.h) only choose which samples of the overlay's
+// correspondence the mesh keeps; where every choice folds, the correspondence itself has to change
+// there. A vertex of the common mesh is a point of A and a point of B: moving either point along
+// its own surface keeps the vertex a point of both characters and changes only what it
+// corresponds to.
+//
+// Per triangle that folds, per vertex (none on a seam of either side), on each side: the
+// candidate places are the surface points nearest to the vertex moved in its tangent plane, in
+// `directions` directions at 0.1, 0.2, 0.35, 0.5 and 0.7 of the distance to the nearest opposite
+// edge of its triangles, and of their mean edge. The best one is taken if it beats the vertex's
+// current place; then, while the triangle still folds, its edges are tried flipped. Best means
+// the fewest folding triangles around (foldsInMorph), then the least Σ (τ − m)² over those with
+// a fold margin m (morphFoldMargin) below τ = `margin`, so that a fold that no single move undoes
+// can still be worked loose. A place or a flip is allowed only if, on each side:
+//  - the surface there is reached from the vertex's own triangles without crossing a seam of that
+//    side, so the vertex's corners keep continuous attributes (material, UVs, normal, colour); no
+//    edge along a seam flips;
+//  - no triangle it changes degenerates on that side or turns against the surface under its
+//    corners (their triangles' normals) by more than `maxNormalTurn`, or more than it already did;
+//  - that side stays within `maxError` of its bounding-box diagonal, as hausdorffDistance samples
+//    it. The changed triangles' samples (vertices, edge midpoints, centroids) are measured from the
+//    surface exactly (surface_distance.h). Every point of the surface that they covered within the
+//    bound, on a 4 × 4 grid per surface triangle and its centroid, must stay covered by them or by
+//    the triangles about them. The grid is denser than the figure's samples because the figure
+//    samples the character's own mesh, which the segmentation refined into this one: its samples
+//    lie between these. fox↔husky's B side, simplified: 0.189 % with the figure's samples here,
+//    0.138 % with the grid, against a bound of 0.15 %.
+//
+// Invariants: the mesh stays closed, manifold and genus 0 (a flip only where the new diagonal is
+// not an edge already); every vertex stays a point of both characters, at its corners'
+// SurfacePoints of each side; both sides stay within the bound at every sample that was within it.
+#pragma once
+
+#include "pairing/placement.h"
+#include "remesh/common_mesh.h"
+
+namespace sm {
+
+struct FoldSlideOptions {
+  double maxError = 0.0015;    // of each side's bounding-box diagonal, in (0, 1)
+  double maxNormalTurn = 1.0;  // rad, in (0, π)
+  double margin = 0.25;        // τ in (0, 1]
+  /// >= 1. The default pair (biped↔quadruped by Hips and Head), simplified: 16 left 2 281
+  /// folding in 14 s natively, 8 left 2 296 in 9 s.
+  int directions = 8;
+  int sweeps = 8;              // >= 0: each visits the vertices of the triangles folding at its start
+  /// Throws InputError naming the first option out of range.
+  void validate() const;
+};
+
+struct FoldSlideStats {
+  int foldsBefore = 0, foldsAfter = 0;  // triangles folding somewhere in the morph
+  int slides = 0, flips = 0;            // vertex moves and edge flips taken
+  double seconds = 0;
+};
+
+/// Slides vertices of `mesh` (see above); `pa`, `pb` are the sides' parameterizations (their
+/// meshes are the surfaces), `placement` puts B in A's frame for the morph. Cost: O(F) to set up,
+/// then per folding triangle O(directions · the surface triangles within reach of its vertices).
+FoldSlideStats slideFoldingVertices(CommonMesh& mesh, const SphereParameterization& pa,
+                                    const SphereParameterization& pb, const Similarity& placement,
+                                    const FoldSlideOptions& options = {});
+
+}  // namespace sm
