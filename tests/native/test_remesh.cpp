@@ -273,7 +273,13 @@ TEST(CommonMesh, BuiltinBipedAndQuadrupedByRootsAndHeadsIsOneClosedMeshExactAtBo
   // Item 2's optional simplification: both sides within 0.2 % of their diagonals, still one
   // closed genus-0 piece (measured: 157 k → 45 k triangles).
   sm::CommonMesh simple = cm;
-  const sm::SimplifyStats st = sm::simplifyCommonMesh(simple, pa, pb, al.placement);
+  std::vector<double> shares;
+  const sm::SimplifyStats st =
+      sm::simplifyCommonMesh(simple, pa, pb, al.placement, {}, [&](double f) { shares.push_back(f); });
+  ASSERT_GE(shares.size(), 2u);  // the collapses, then the slides' sweeps
+  EXPECT_EQ(shares.front(), 0.5);
+  EXPECT_TRUE(std::is_sorted(shares.begin(), shares.end()));
+  EXPECT_LE(shares.back(), 1);
   EXPECT_EQ(st.trianglesBefore, int(cm.triangles.size()));
   EXPECT_EQ(st.trianglesAfter, int(simple.triangles.size()));
   EXPECT_LT(st.trianglesAfter, st.trianglesBefore / 2);

@@ -48,7 +48,8 @@ struct Candidate {
 }  // namespace
 
 SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization& pa, const SphereParameterization& pb,
-                                 const Similarity& placement, const SimplifyOptions& options) {
+                                 const Similarity& placement, const SimplifyOptions& options,
+                                 const std::function<void(double)>& progress) {
   options.validate();
   const auto started = std::chrono::steady_clock::now();
   const int V = static_cast<int>(mesh.positionA.size()), T = static_cast<int>(mesh.triangles.size());
@@ -226,12 +227,15 @@ SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization&
   }
   out.seconds = mesh.seconds;
   mesh = std::move(out);
+  if (progress) progress(0.5);
   if (options.keepMorphUnfolded && options.slideSweeps > 0) {
     FoldSlideOptions slide;
     slide.maxError = options.slideMaxError;
     slide.maxNormalTurn = options.maxNormalTurn;
     slide.sweeps = options.slideSweeps;
-    st.slid = slideFoldingVertices(mesh, pa, pb, placement, slide);
+    st.slid = slideFoldingVertices(mesh, pa, pb, placement, slide, [&](double f) {
+      if (progress) progress(0.5 + 0.5 * f);
+    });
   }
   st.trianglesAfter = static_cast<int>(mesh.triangles.size());
   st.verticesAfter = static_cast<int>(mesh.positionA.size());

@@ -65,8 +65,11 @@ struct SimplifyStats {
 };
 
 /// Simplifies `mesh` in place (see above); `pa`, `pb` carry the sides' attributes, `placement`
-/// puts B in A's frame for the morph (Alignment::placement). Cost: O(F log F).
+/// puts B in A's frame for the morph (Alignment::placement). `progress` (may be empty) gets the
+/// share done: 0.5 after the collapses, then the slides' (fold_slide.h) in the second half.
+/// Cost: O(F log F).
 SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization& pa, const SphereParameterization& pb,
-                                 const Similarity& placement, const SimplifyOptions& options = {});
+                                 const Similarity& placement, const SimplifyOptions& options = {},
+                                 const std::function<void(double)>& progress = {});
 
 }  // namespace sm

@@ -129,7 +129,7 @@ struct Score {
 
 FoldSlideStats slideFoldingVertices(CommonMesh& mesh, const SphereParameterization& pa,
                                     const SphereParameterization& pb, const Similarity& placement,
-                                    const FoldSlideOptions& options) {
+                                    const FoldSlideOptions& options, const std::function<void(double)>& progress) {
   options.validate();
   const auto started = std::chrono::steady_clock::now();
   const int V = static_cast<int>(mesh.positionA.size()), T = static_cast<int>(mesh.triangles.size());
@@ -416,7 +416,9 @@ FoldSlideStats slideFoldingVertices(CommonMesh& mesh, const SphereParameterizati
     st.foldsAfter = static_cast<int>(folding.size());
     if (sweep == options.sweeps || folding.empty()) break;
     int changed = 0;
-    for (int t : folding) {
+    for (std::size_t n = 0; n < folding.size(); ++n) {
+      const int t = folding[n];
+      if (progress && n % 256 == 0) progress((sweep + double(n) / double(folding.size())) / options.sweeps);
       for (int k = 0; k < 3 && folds(t); ++k) {
         const int v = mesh.triangles[t][k];
         if (seam[v] || failed[v] > touched[v]) continue;  // nothing about it changed since it last failed

@@ -34,6 +34,8 @@
 // SurfacePoints of each side; both sides stay within the bound at every sample that was within it.
 #pragma once
 
+#include <functional>
+
 #include "pairing/placement.h"
 #include "remesh/common_mesh.h"
 
@@ -58,10 +60,12 @@ struct FoldSlideStats {
 };
 
 /// Slides vertices of `mesh` (see above); `pa`, `pb` are the sides' parameterizations (their
-/// meshes are the surfaces), `placement` puts B in A's frame for the morph. Cost: O(F) to set up,
+/// meshes are the surfaces), `placement` puts B in A's frame for the morph. `progress` (may be
+/// empty) gets the share of `sweeps` done, every 256 folding triangles. Cost: O(F) to set up,
 /// then per folding triangle O(directions · the surface triangles within reach of its vertices).
 FoldSlideStats slideFoldingVertices(CommonMesh& mesh, const SphereParameterization& pa,
                                     const SphereParameterization& pb, const Similarity& placement,
-                                    const FoldSlideOptions& options = {});
+                                    const FoldSlideOptions& options = {},
+                                    const std::function<void(double)>& progress = {});
 
 }  // namespace sm

@@ -24,7 +24,8 @@ Morph morphCharacters(const Alignment& alignment, const Character& a, const Sphe
   m.common = buildCommonMesh(relax.enabled ? relaxed : alignment, pa, pb, options.remesh, progress);
   if (options.simplify) {
     report(progress, "simplify", 0);
-    m.simplified = simplifyCommonMesh(m.common, pa, pb, alignment.placement, options.simplifyOptions);
+    m.simplified = simplifyCommonMesh(m.common, pa, pb, alignment.placement, options.simplifyOptions,
+                                      [&](double f) { report(progress, "simplify", f); });
     report(progress, "simplify", 1);
   }
   report(progress, "measure", 0);
