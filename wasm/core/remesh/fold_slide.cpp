@@ -5,12 +5,12 @@
 #include <cmath>
 #include <initializer_list>
 #include <numbers>
-#include <tuple>
 
 #include "common/error.h"
 #include "mesh/surface_distance.h"
 #include "mesh/weld.h"
 #include "remesh/morph_metrics.h"
+#include "segment/dual_graph.h"
 
 namespace sm {
 
@@ -30,52 +30,33 @@ double segmentPointDistance(const Vec3& q, const Vec3& r, const Vec3& p) {
   return (q + t * d - p).norm();
 }
 
-// The Hausdorff samples of triangle (a, b, c), as hausdorffDistance takes them.
-std::array<Vec3, 7> samplesOf(const Vec3& a, const Vec3& b, const Vec3& c) {
-  return {a, b, c, 0.5 * (a + b), 0.5 * (b + c), 0.5 * (c + a), (a + b + c) / 3};
-}
-
-// One side's surface: its mesh, exact distances to it, and per corner 3t + k the triangle across
-// t's edge t[k] → t[k + 1] where no seam separates the two (−1 on a seam, an open or non-manifold
-// edge, or between triangles that disagree in orientation).
+// One side's surface: its mesh, exact distances to it, and per triangle t the triangle across its
+// edge t[k] → t[k + 1] where no seam separates the two (−1 on a seam, an open or non-manifold edge,
+// or between triangles that disagree in orientation).
 struct Surface {
   const Mesh& mesh;
   SurfaceDistance exact;
-  std::vector<int> across;
+  std::vector<std::array<int, 3>> across;
   std::vector<int> mark, seen;  // per triangle: the last `reach` that took it, that looked at it
   int visit = 0;
 
   explicit Surface(const Mesh& m)
-      : mesh(m), exact(m.positions, m.triangles), across(3 * m.triangles.size(), -1), mark(m.triangles.size(), -1),
+      : mesh(m), exact(m.positions, m.triangles), across(triangleNeighbors(m.triangles)), mark(m.triangles.size(), -1),
         seen(m.triangles.size(), -1) {
-    std::vector<std::tuple<int, int, int>> edges;  // (low end, high end, corner)
-    edges.reserve(across.size());
-    for (std::size_t c = 0; c < across.size(); ++c) {
-      const int i = m.triangles[c / 3][c % 3], j = m.triangles[c / 3][(c + 1) % 3];
-      edges.emplace_back(std::min(i, j), std::max(i, j), static_cast<int>(c));
-    }
-    std::sort(edges.begin(), edges.end());
-    auto sameEdge = [&](std::size_t e, std::size_t f) {
-      return std::get<0>(edges[e]) == std::get<0>(edges[f]) && std::get<1>(edges[e]) == std::get<1>(edges[f]);
-    };
-    for (std::size_t e = 0; e + 1 < edges.size(); ++e) {
-      if (!sameEdge(e, e + 1) || (e + 2 < edges.size() && sameEdge(e, e + 2)) || (e > 0 && sameEdge(e - 1, e))) continue;
-      const int c1 = std::get<2>(edges[e]), c2 = std::get<2>(edges[e + 1]);
-      if (continuous(c1, c2)) across[c1] = c2 / 3, across[c2] = c1 / 3;
-    }
+    for (std::size_t t = 0; t < across.size(); ++t)
+      for (int k = 0; k < 3; ++k)
+        if (across[t][k] >= 0 && !continuous(static_cast<int>(t), k)) across[t][k] = -1;
   }
 
-  // Whether the triangles of corners c1 and c2, on one edge the opposite ways, agree in their
-  // corners' attributes at both of its ends.
-  bool continuous(int c1, int c2) const {
-    const auto &one = mesh.triangles[c1 / 3], &two = mesh.triangles[c2 / 3];
-    if (two[c2 % 3] == one[c1 % 3]) return false;  // the same way round
-    for (int end = 0; end < 2; ++end) {
-      const int k1 = (c1 % 3 + end) % 3;
-      const auto k2 = static_cast<int>(std::find(two.begin(), two.end(), one[k1]) - two.begin());
-      if (!sameCornerAttributes(mesh, {c1 / 3, Vec3::Unit(k1)}, {c2 / 3, Vec3::Unit(k2)})) return false;
-    }
-    return true;
+  // Whether t and the triangle across its edge k agree in orientation and in their corners'
+  // attributes at both ends of that edge.
+  bool continuous(int t, int k) const {
+    const int o = across[t][k];
+    const auto &one = mesh.triangles[t], &two = mesh.triangles[o];
+    const auto k2 = static_cast<int>(std::find(two.begin(), two.end(), one[(k + 1) % 3]) - two.begin());
+    if (two[(k2 + 1) % 3] != one[k]) return false;  // the same way round
+    return sameCornerAttributes(mesh, {t, Vec3::Unit(k)}, {o, Vec3::Unit((k2 + 1) % 3)}) &&
+           sameCornerAttributes(mesh, {t, Vec3::Unit((k + 1) % 3)}, {o, Vec3::Unit(k2)});
   }
 
   Vec3 corner(int t, int k) const { return mesh.positions[mesh.triangles[t][k]]; }
@@ -93,7 +74,7 @@ struct Surface {
       if (mark[t] != visit) mark[t] = seen[t] = visit, out.push_back(t);
     for (std::size_t n = 0; n < out.size() && out.size() < cap; ++n)
       for (int k = 0; k < 3; ++k) {
-        const int o = across[3 * out[n] + k];
+        const int o = across[out[n]][k];
         if (o < 0 || seen[o] == visit) continue;
         seen[o] = visit;
         if ((closestPointOnTriangle(p, corner(o, 0), corner(o, 1), corner(o, 2)) - p).norm() <= radius)
