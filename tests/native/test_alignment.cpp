@@ -17,6 +17,7 @@
 #include "align/exact_alignment.h"
 #include "align/hierarchical_alignment.h"
 #include "align/shield_layout.h"
+#include "align/tip_alignment.h"
 #include "builtin/builtin.h"
 #include "common/error.h"
 #include "pairing/major_pairs.h"
@@ -78,8 +79,11 @@ void expectAlignmentInvariants(const sm::Alignment& al) {
   EXPECT_EQ(al.invertedAfterAlignment, 0);
   EXPECT_LT(al.boundaryGapMax, 1e-9);
   EXPECT_TRUE(al.boundaryOrderKept);
-  for (const sm::AlignedPair& p : al.pairs)
+  for (const sm::AlignedPair& p : al.pairs) {
     for (const sm::AlignedSphere* s : {&p.a, &p.b}) expectClosedAndBijective(s->aligned);
+    if (p.tip.aligned)  // tip_alignment.h: the leaves' tips coincide too
+      EXPECT_LT(sm::arcLength(p.a.aligned.sphere[sm::leafTip(p.a.aligned)], p.b.aligned.sphere[sm::leafTip(p.b.aligned)]), 1e-9);
+  }
 }
 
 // An octahedron whose equator carries `perEdge` extra vertices per edge and whose other edges are
@@ -395,6 +399,58 @@ TEST(ExactAlignment, RefusesTargetsNoEmbeddingCanReach) {
   o.maxSteps = 60;
   EXPECT_THROW(sm::alignExactly(s, s.parentLoop, targets, "mirrored", o), sm::InvariantError);
   EXPECT_THROW(sm::alignExactly(s, s.parentLoop, std::vector<sm::Vec3>(3, X), "short"), sm::InputError);
+}
+
+// A leaf's tip: its own vertex farthest from the parent loop in the dress pose. Two copies of
+// a fine half-sphere leaf stretched along z (the tip is the north pole), B's bent by 0.4 rad about
+// x away from the loop (a tail that curves): both tips meet half way, the loops stay exactly where
+// they were, both spheres stay bijective, and the leaf's sampled morph distorts less; tips turned
+// apart in the dress pose, or already together, are left alone.
+TEST(TipAlignment, MovesBothTipsHalfWayAndHoldsTheLoops) {
+  sm::SegmentSphere a = fineSphere(7, 0.3);
+  for (std::size_t v = 0; v < a.position.size(); ++v) a.position[v] = a.sphere[v].cwiseProduct(sm::Vec3(1, 1, 3));
+  ASSERT_EQ(sm::leafTip(a), 0);
+  sm::SegmentSphere b = a;
+  for (std::size_t v = 0; v < b.sphere.size(); ++v)
+    if (b.sphere[v].z() > 0) b.sphere[v] = Eigen::AngleAxisd(0.4 * b.sphere[v].z(), X) * b.sphere[v];
+  expectClosedAndBijective(b);
+  const std::vector<sm::Vec3> loopA = [&] {
+    std::vector<sm::Vec3> l;
+    for (int v : a.parentLoop) l.push_back(a.sphere[v]);
+    return l;
+  }();
+  std::vector<int> segmentA(a.sphere.size(), 0), segmentB(b.sphere.size(), 0);
+  {  // Not the same feature: B's tip points another way in the dress pose.
+    sm::SegmentSphere a2 = a, b2 = b;
+    const sm::Similarity quarterTurn{.rotation = Eigen::AngleAxisd(kPi / 2, X).toRotationMatrix()};
+    const sm::TipAlignmentStats turned = sm::alignTips(a2, segmentA, b2, segmentB, quarterTurn, "turned", {});
+    EXPECT_FALSE(turned.aligned);
+    EXPECT_NEAR(turned.turn, kPi / 2, 1e-12);
+    EXPECT_EQ(a2.sphere, a.sphere);
+    EXPECT_EQ(b2.sphere, b.sphere);
+  }
+  const sm::TipAlignmentStats st = sm::alignTips(a, segmentA, b, segmentB, sm::Similarity{}, "bent leaf", {});
+  EXPECT_TRUE(st.aligned);
+  EXPECT_NEAR(st.arcBefore, 0.4, 1e-12);
+  EXPECT_LT(st.sizeShapeAfter, 0.99 * st.sizeShapeBefore);  // the leaf's sampled morph, better
+  EXPECT_LE(st.foldsAfter, st.foldsBefore);
+  EXPECT_EQ(sm::leafTip(a), 0);
+  EXPECT_EQ(sm::leafTip(b), 0);
+  EXPECT_LT(sm::arcLength(a.sphere[0], b.sphere[0]), 1e-12);
+  EXPECT_NEAR(sm::arcLength(a.sphere[0], Z), 0.2, 1e-12);
+  for (std::size_t k = 0; k < loopA.size(); ++k) {
+    EXPECT_LT((a.sphere[a.parentLoop[k]] - loopA[k]).norm(), 1e-15);
+    EXPECT_LT((b.sphere[b.parentLoop[k]] - loopA[k]).norm(), 1e-15);
+  }
+  expectClosedAndBijective(a);
+  expectClosedAndBijective(b);
+  EXPECT_EQ(segmentA.size(), a.sphere.size());
+  EXPECT_EQ(segmentB.size(), b.sphere.size());
+  // Already together: nothing moves.
+  const std::vector<sm::Vec3> before = a.sphere;
+  const sm::TipAlignmentStats again = sm::alignTips(a, segmentA, b, segmentB, sm::Similarity{}, "bent leaf", {});
+  EXPECT_FALSE(again.aligned);
+  EXPECT_EQ(a.sphere, before);
 }
 
 // The whole of stages 3–4 on the built-in biped and quadruped, with the root segments and the

@@ -216,6 +216,7 @@ void AlignOptions::validate() const {
   exact.validate();
   shieldLayout.validate();
   shieldUntwist.validate();
+  tips.validate();
   if (!(maxEdgeArc >= 0)) throw InputError("alignment option out of range: maxEdgeArc must be >= 0");
   if (weightTries < 1) throw InputError("alignment option out of range: weightTries must be >= 1");
   if (!(loopShrinkFloor > 0 && loopShrinkFloor <= 1))
@@ -604,6 +605,11 @@ void alignMerged(Alignment& out, const AlignOptions& options, const ProgressFn& 
                            (blendable ? "no weight between the two sides lets both reach their children's loops without a fold"
                                       : "every blend between the two sides of their children's loops makes loops cross") +
                            " (the two embeddings place those loops too differently)");
+    if (options.alignTips && children[p].empty() && p != major.root)
+      ap.tip = alignTips(ap.a.aligned, ap.a.vertexSegment, ap.b.aligned, ap.b.vertexSegment, out.placement,
+                         "aligning the tips of segments " + std::to_string(segmentOf(p, 0)) + " (A) and " +
+                             std::to_string(segmentOf(p, 1)) + " (B)",
+                         options.exact, options.tips);
     for (int side = 0; side < 2; ++side) {
       AlignedSphere& s = sideOf(ap, side);
       s.aligned.figures = SphereFigures{};

@@ -58,6 +58,7 @@
 #include "align/exact_alignment.h"
 #include "align/root_rotation.h"
 #include "align/shield_layout.h"
+#include "align/tip_alignment.h"
 #include "common/progress.h"
 #include "pairing/placement.h"
 #include "merge/sphere_merge.h"
@@ -108,6 +109,9 @@ struct AlignOptions {
   /// parent sphere's loops must turn by that twist about their own centres, between shields that
   /// can lie a hair apart. Both modes try it (alignCharacters lists the attempts).
   bool childTwist = true;
+  /// Each leaf pair's tips, half way between them after its loop is aligned (tip_alignment.h).
+  bool alignTips = true;
+  TipAlignmentOptions tips;
   /// Throws InputError naming the first option out of range.
   void validate() const;
 };
@@ -147,6 +151,7 @@ struct AlignedPair {
   /// axis on this pair's child sphere, that matches it to A's as the parent sphere has them (rad;
   /// each side's loop then moves half of it); 0 otherwise.
   double childTwist = 0;
+  TipAlignmentStats tip;         // leaf pairs (AlignOptions::alignTips)
   double boundaryGap = 0;        // rad, over this pair's parent boundary on both spheres
   bool boundaryOrderKept = true;
 };
