@@ -384,8 +384,12 @@ SphereOverlay overlaySpheres(const SphereMeshView& a, const SphereMeshView& b, s
           // both (two crossings of other traces, a few snaps apart, with this one between them):
           // the one whose traces leave this edge's end closest in angle, so that B edges leaving
           // one vertex stay in their order there; by distance only where that does not tell.
+          // So is a crossing that would not split the edge into counter-clockwise pieces: among
+          // vertices a few 1e-9 rad apart, just beyond snap, the two circles can cross outside the
+          // edge by rounding (alpaca↔horse by its suggested pairing, with the leaf tips aligned:
+          // an edge of 3e-9 rad, the crossing 1.3e-8 beyond its end, three triangles inverted).
           const double toP = (y - m.x[p]).norm(), toQ = (y - m.x[q]).norm();
-          if (toP < snap || toQ < snap) {
+          if (toP < snap || toQ < snap || !m.canSplitEdge(crossF, crossK, y)) {
             int to = toP < toQ ? p : q;
             if (toP < snap && toQ < snap) {
               const double gapP = fanGap(bu, bw, p), gapQ = fanGap(bu, bw, q);
