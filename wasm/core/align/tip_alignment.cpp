@@ -1,6 +1,7 @@
 #include "align/tip_alignment.h"
 
 #include <algorithm>
+#include <numbers>
 #include <utility>
 
 #include "align/loop_correspondence.h"
@@ -70,7 +71,7 @@ LeafMorph leafMorph(const SegmentSphere& a, const SegmentSphere& b, const Simila
       for (int c = 0; c < 3 && found; ++c) {
         const int v = from.triangles[t][c];
         Vec3 there;
-        found = other.positionAt(from.sphere[v], there);
+        if (!(found = other.positionAt(from.sphere[v], there))) break;
         (side == 0 ? pa : pb)[c] = from.position[v];
         (side == 0 ? pb : pa)[c] = there;
       }
@@ -91,7 +92,7 @@ LeafMorph leafMorph(const SegmentSphere& a, const SegmentSphere& b, const Simila
 void TipAlignmentOptions::validate() const {
   if (!(minArc >= 0)) throw InputError("tip alignment option out of range: minArc must be >= 0");
   if (!(minGain >= 0 && minGain < 1)) throw InputError("tip alignment option out of range: minGain must be in [0, 1)");
-  if (!(maxTurn >= 0 && maxTurn <= 3.14159265358979324))
+  if (!(maxTurn >= 0 && maxTurn <= std::numbers::pi))
     throw InputError("tip alignment option out of range: maxTurn must be in [0, π]");
 }
 
