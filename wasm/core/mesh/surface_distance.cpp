@@ -6,6 +6,17 @@
 namespace sm {
 
 // Ericson, Real-Time Collision Detection, §5.1.5: which Voronoi region of the triangle p is in.
+Vec3 planarBarycentric(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 e0 = b - a, e1 = c - a, d = p - a;
+  const double d00 = e0.dot(e0), d01 = e0.dot(e1), d11 = e1.dot(e1), d20 = d.dot(e0), d21 = d.dot(e1);
+  const double det = d00 * d11 - d01 * d01;
+  if (!(det > 0)) return Vec3(1, 0, 0);
+  const double v = (d11 * d20 - d01 * d21) / det, w = (d00 * d21 - d01 * d20) / det;
+  Vec3 out(1 - v - w, v, w);
+  out = out.cwiseMax(0.0);
+  return out / out.sum();
+}
+
 Vec3 closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
   const Vec3 ab = b - a, ac = c - a, ap = p - a;
   const double d1 = ab.dot(ap), d2 = ac.dot(ap);

@@ -18,6 +18,10 @@ namespace sm {
 /// The point of triangle (a, b, c) nearest to p. Cost: O(1).
 Vec3 closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
 
+/// Barycentric weights of the point of triangle (a, b, c) nearest to p's projection on its plane,
+/// clamped to the triangle. Cost: O(1).
+Vec3 planarBarycentric(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
+
 /// A triangle surface prepared for nearest-point queries.
 class SurfaceDistance {
  public:

@@ -10,24 +10,15 @@
 #include <utility>
 
 #include "common/error.h"
+#include "mesh/surface_distance.h"
 #include "mesh/weld.h"
+#include "sphere/spherical_geometry.h"
 
 namespace sm {
 
 void CommonMeshOptions::validate() const {
   overlay.validate();
   if (!(loopTolerance > 0 && loopTolerance < 1e-3)) throw InputError("remesh loop tolerance must be in (0, 1e-3) rad");
-}
-
-Vec3 planarBarycentric(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-  const Vec3 e0 = b - a, e1 = c - a, d = p - a;
-  const double d00 = e0.dot(e0), d01 = e0.dot(e1), d11 = e1.dot(e1), d20 = d.dot(e0), d21 = d.dot(e1);
-  const double det = d00 * d11 - d01 * d01;
-  if (!(det > 0)) return Vec3(1, 0, 0);
-  const double v = (d11 * d20 - d01 * d21) / det, w = (d00 * d21 - d01 * d20) / det;
-  Vec3 out(1 - v - w, v, w);
-  out = out.cwiseMax(0.0);
-  return out / out.sum();
 }
 
 namespace {

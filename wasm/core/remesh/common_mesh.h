@@ -95,8 +95,4 @@ std::vector<uint8_t> commonSeamVertices(const CommonMesh& mesh, const Mesh& a, c
 /// The topology of the common mesh (one closed, manifold, genus-0 piece is expected).
 TopologyReport commonMeshTopology(const CommonMesh& mesh);
 
-/// Barycentric weights of the point of triangle (a, b, c) nearest to p's projection on its plane,
-/// clamped to the triangle. Cost: O(1).
-Vec3 planarBarycentric(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
-
 }  // namespace sm

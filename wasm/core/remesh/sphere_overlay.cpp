@@ -17,13 +17,6 @@ void SphereOverlayOptions::validate() const {
   if (maxVertices < 4) throw InputError("overlay maxVertices must be at least 4");
 }
 
-Vec3 sphereBarycentric(const Vec3& x, const Vec3& p, const Vec3& q, const Vec3& r) {
-  Vec3 w(x.dot(q.cross(r)), p.dot(x.cross(r)), p.dot(q.cross(x)));
-  w = w.cwiseMax(0.0);
-  const double sum = w.sum();
-  return sum > 0 ? Vec3(w / sum) : Vec3(1.0 / 3, 1.0 / 3, 1.0 / 3);
-}
-
 namespace {
 
 std::uint64_t edgeKey(int u, int v) {

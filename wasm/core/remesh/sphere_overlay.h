@@ -77,9 +77,4 @@ struct SphereOverlay {
 SphereOverlay overlaySpheres(const SphereMeshView& a, const SphereMeshView& b, std::span<const uint8_t> insert,
                              std::span<const int> shared, const SphereOverlayOptions& options = {});
 
-/// The central-projection barycentric coordinates of unit x in the spherical triangle (p, q, r):
-/// the weights of the point of the flat triangle that x projects to (great arcs map to straight
-/// segments, so a point on an edge gets a zero weight). Clamped to [0, 1] and summing to 1.
-Vec3 sphereBarycentric(const Vec3& x, const Vec3& p, const Vec3& q, const Vec3& r);
-
 }  // namespace sm

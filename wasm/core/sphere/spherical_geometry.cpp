@@ -8,6 +8,13 @@ namespace sm {
 
 double arcLength(const Vec3& a, const Vec3& b) { return std::atan2(a.cross(b).norm(), a.dot(b)); }
 
+Vec3 sphereBarycentric(const Vec3& x, const Vec3& p, const Vec3& q, const Vec3& r) {
+  Vec3 w(x.dot(q.cross(r)), p.dot(x.cross(r)), p.dot(q.cross(x)));
+  w = w.cwiseMax(0.0);
+  const double sum = w.sum();
+  return sum > 0 ? Vec3(w / sum) : Vec3(1.0 / 3, 1.0 / 3, 1.0 / 3);
+}
+
 double sphericalArea(const Vec3& a, const Vec3& b, const Vec3& c) {
   const double det = std::abs(a.dot(b.cross(c)));
   const double den = 1 + a.dot(b) + b.dot(c) + c.dot(a);

@@ -17,6 +17,11 @@ double sphericalArea(const Vec3& a, const Vec3& b, const Vec3& c);
 /// Angle at `at` between the great arcs to b and to c (radians, [0, π]).
 double sphericalCornerAngle(const Vec3& at, const Vec3& b, const Vec3& c);
 
+/// The central-projection barycentric coordinates of unit x in the spherical triangle (p, q, r):
+/// the weights of the point of the flat triangle that x projects to (great arcs map to straight
+/// segments, so a point on an edge gets a zero weight). Clamped to [0, 1] and summing to 1.
+Vec3 sphereBarycentric(const Vec3& x, const Vec3& p, const Vec3& q, const Vec3& r);
+
 double planarArea(const Vec3& a, const Vec3& b, const Vec3& c);
 /// The triangle (a, b, c) in a frame of its own plane: the columns are b − a and c − a as 2D
 /// vectors (b − a along x, c on the positive side). Zero if a == b.
