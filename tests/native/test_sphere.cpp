@@ -23,6 +23,7 @@
 #include "sphere/shield_untwist.h"
 #include "sphere/sphere_check.h"
 #include "sphere/sphere_json.h"
+#include "sphere/sphere_locator.h"
 #include "sphere/spherical_geometry.h"
 #include "sphere/winslow_untangle.h"
 #include "test_support.h"
@@ -241,6 +242,50 @@ INSTANTIATE_TEST_SUITE_P(SphereRelax, SphereRelaxSolver,
 // Eq. of Garanzha et al. on one triangle: at rest ‖J‖² = 2 and D = 1, so (2 + 2λ) / χ(1, ε);
 // the same for the triangle turned rigidly on the sphere; a mirrored triangle (folded) is finite
 // and costs far more.
+// The locator on the regular octahedron (surface: the unit octahedron scaled by 2 and moved):
+// every face's centre is found from every face by the walk, a point on an edge or a corner is
+// found in a face that has it, the surface point there is the flat triangle's, and a mesh that is
+// not closed is refused.
+TEST(SphereLocator, WalksToTheFaceHoldingAPointAndGivesItsSurfacePoint) {
+  sm::SegmentSphere s;
+  s.sphere = {Z, X, Y, -X, -Y, -Z};
+  s.triangles = {{0, 1, 2}, {0, 2, 3}, {0, 3, 4}, {0, 4, 1}, {5, 2, 1}, {5, 3, 2}, {5, 4, 3}, {5, 1, 4}};
+  s.triangleRole.assign(8, sm::SegmentSphere::TriangleRole::Own);
+  const sm::Vec3 shift(1, -2, 0.5);
+  std::vector<sm::Vec3> surface;
+  for (const sm::Vec3& p : s.sphere) surface.push_back(2 * p + shift);
+  const sm::SphereLocator at(s, surface, "the octahedron");
+  for (int f = 0; f < 8; ++f) {
+    const auto& [i, j, k] = s.triangles[f];
+    const sm::Vec3 centre = (s.sphere[i] + s.sphere[j] + s.sphere[k]).normalized();
+    for (int from = -1; from < 8; ++from) EXPECT_EQ(at.locate(centre, from), f) << "from " << from;
+    EXPECT_NEAR((at.point(f, centre) - (2.0 / 3 * (s.sphere[i] + s.sphere[j] + s.sphere[k]) + shift)).norm(), 0, 1e-15);
+    // A quarter of the way along the edge i → j: on the chord (3i + j)/4, scaled and moved.
+    const sm::Vec3 onEdge = (3 * s.sphere[i] + s.sphere[j]).normalized();
+    const int g = at.locate(onEdge, 7 - f);
+    ASSERT_GE(g, 0);
+    EXPECT_NEAR((at.point(g, onEdge) - (0.5 * (3 * s.sphere[i] + s.sphere[j]) + shift)).norm(), 0, 1e-15);
+  }
+  const int corner = at.locate(-Y, 0);
+  ASSERT_GE(corner, 0);
+  EXPECT_NEAR((at.point(corner, -Y) - (2 * -Y + shift)).norm(), 0, 1e-15);
+  for (int f = 0; f < 8; ++f)  // neighbours are mutual, across the shared edge
+    for (int k = 0; k < 3; ++k) {
+      const int g = at.neighbour(f, k);
+      int back = 0;
+      for (int m = 0; m < 3; ++m) back += at.neighbour(g, m) == f;
+      EXPECT_EQ(back, 1) << f << " across " << k;
+    }
+  s.triangles.pop_back();
+  s.triangleRole.pop_back();
+  try {
+    sm::SphereLocator open(s, surface, "the octahedron");
+    FAIL() << "an open mesh was taken";
+  } catch (const sm::InvariantError& e) {
+    EXPECT_STREQ(e.what(), "the octahedron is not closed");
+  }
+}
+
 TEST(SphereUntangle, WinslowEnergyOnHandValues) {
   std::array<sm::Vec3, 3> rest;
   for (int k = 0; k < 3; ++k) {

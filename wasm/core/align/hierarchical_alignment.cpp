@@ -605,11 +605,13 @@ void alignMerged(Alignment& out, const AlignOptions& options, const ProgressFn& 
                            (blendable ? "no weight between the two sides lets both reach their children's loops without a fold"
                                       : "every blend between the two sides of their children's loops makes loops cross") +
                            " (the two embeddings place those loops too differently)");
-    if (options.alignTips && children[p].empty() && p != major.root)
+    if (options.alignTips && children[p].empty() && p != major.root) {
       ap.tip = alignTips(ap.a.aligned, ap.a.vertexSegment, ap.b.aligned, ap.b.vertexSegment, out.placement,
                          "aligning the tips of segments " + std::to_string(segmentOf(p, 0)) + " (A) and " +
                              std::to_string(segmentOf(p, 1)) + " (B)",
                          options.exact, options.tips);
+      ap.a.refined += ap.tip.refinedA, ap.b.refined += ap.tip.refinedB;
+    }
     for (int side = 0; side < 2; ++side) {
       AlignedSphere& s = sideOf(ap, side);
       s.aligned.figures = SphereFigures{};

@@ -131,7 +131,7 @@ struct AlignedSphere {
   ShieldLayoutStats layoutOwn;      // its shields to their geometric directions (own frame)
   ShieldLayoutStats layoutHalfway;  // … then half way to the other side's (pair's frame)
   ShieldUntwistStats untwist;       // its shields turned to their 3D twist after the first layout
-  int refined = 0;  // edges split before the exact alignment
+  int refined = 0;  // edges split: before the exact alignment, by it, and by the tips' move
 };
 
 struct AlignedPair {

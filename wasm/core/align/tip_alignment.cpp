@@ -7,6 +7,7 @@
 #include "align/loop_correspondence.h"
 #include "common/error.h"
 #include "mesh/morph_distortion.h"
+#include "sphere/sphere_locator.h"
 #include "sphere/spherical_geometry.h"
 
 namespace sm {
@@ -19,61 +20,32 @@ Vec3 loopCentre(const SegmentSphere& sphere) {
   return centre / double(sphere.parentLoop.size());
 }
 
-// Finds the triangle of `s` containing the unit vector d (brute force behind a bounding cap per
-// triangle) and returns the bind position there; false if none does (rounding at an edge).
-class SphereLocator {
- public:
-  explicit SphereLocator(const SegmentSphere& s) : s_(s) {
-    for (const auto& [i, j, k] : s.triangles) {
-      const Vec3 c = (s.sphere[i] + s.sphere[j] + s.sphere[k]).normalized();
-      centre_.push_back(c);
-      reach_.push_back(std::min({c.dot(s.sphere[i]), c.dot(s.sphere[j]), c.dot(s.sphere[k])}) - 1e-12);
-    }
-  }
-  bool positionAt(const Vec3& d, Vec3& out) const {
-    for (std::size_t t = 0; t < s_.triangles.size(); ++t) {
-      if (d.dot(centre_[t]) < reach_[t]) continue;
-      const auto& [i, j, k] = s_.triangles[t];
-      const Vec3 &a = s_.sphere[i], &b = s_.sphere[j], &c = s_.sphere[k];
-      const double w0 = d.dot(b.cross(c)), w1 = d.dot(c.cross(a)), w2 = d.dot(a.cross(b));
-      if (w0 < 0 || w1 < 0 || w2 < 0) continue;
-      const double sum = w0 + w1 + w2;
-      if (!(sum > 0)) continue;
-      out = (w0 * s_.position[i] + w1 * s_.position[j] + w2 * s_.position[k]) / sum;
-      return true;
-    }
-    return false;
-  }
-
- private:
-  const SegmentSphere& s_;
-  std::vector<Vec3> centre_;
-  std::vector<double> reach_;
-};
-
-// The leaf's morph as the spheres make it, sampled at each side's own triangles: each corner's
-// place on the other side (B placed in A's frame), the blended ε of Eq. 7.3 at u = ½ summed and
-// the triangles that fold in the morph counted.
-struct LeafMorph {
+// The morph of one pair's spheres as they stand, sampled at each side's own triangles: each
+// corner's place on the other side (B placed in A's frame), the blended ε of Eq. 7.3 at u = ½
+// summed and the triangles that fold in the morph counted.
+struct PairMorph {
   int folds = 0;
   double sizeShape = 0;
 };
-LeafMorph leafMorph(const SegmentSphere& a, const SegmentSphere& b, const Similarity& placement) {
-  LeafMorph out;
-  const SphereLocator onA(a), onB(b);
+PairMorph pairMorph(const SegmentSphere& a, const SegmentSphere& b, const Similarity& placement) {
+  PairMorph out;
+  const char* what = "tip alignment: a sphere of the pair";
+  const SphereLocator onA(a, what), onB(b, what);
   for (int side = 0; side < 2; ++side) {
     const SegmentSphere& from = side == 0 ? a : b;
     const SphereLocator& other = side == 0 ? onB : onA;
+    int hint = -1;
     for (std::size_t t = 0; t < from.triangles.size(); ++t) {
       if (from.triangleRole[t] != SegmentSphere::TriangleRole::Own) continue;
       Vec3 pa[3], pb[3];
       bool found = true;
       for (int c = 0; c < 3 && found; ++c) {
         const int v = from.triangles[t][c];
-        Vec3 there;
-        if (!(found = other.positionAt(from.sphere[v], there))) break;
+        const int f = other.locate(from.sphere[v], hint);
+        if (!(found = f >= 0)) break;
+        hint = f;
         (side == 0 ? pa : pb)[c] = from.position[v];
-        (side == 0 ? pb : pa)[c] = there;
+        (side == 0 ? pb : pa)[c] = other.point(f, from.sphere[v]);
       }
       if (!found) continue;
       for (Vec3& p : pb) p = placement.apply(p);
@@ -85,6 +57,28 @@ LeafMorph leafMorph(const SegmentSphere& a, const SegmentSphere& b, const Simila
     }
   }
   return out;
+}
+
+// Whether the sampled morph `after` is the better one (see tip_alignment.h).
+bool better(const PairMorph& before, const PairMorph& after, double minGain) {
+  const bool gain = after.folds < before.folds || after.sizeShape < (1 - minGain) * before.sizeShape;
+  return gain && after.folds <= before.folds && after.sizeShape <= before.sizeShape;
+}
+
+// Moves vertex `tip` of the leaf sphere `s` to `to` by the exact alignment, its parent loop held;
+// the edges that split, or −1 if that cannot be done without a fold.
+int moveTip(SegmentSphere& s, std::vector<int>& segment, int tip, const Vec3& to, const std::string& what,
+            const ExactAlignmentOptions& exact) {
+  std::vector<int> held = s.parentLoop;
+  std::vector<Vec3> target;
+  for (int v : held) target.push_back(s.sphere[v]);
+  held.push_back(tip);
+  target.push_back(to);
+  try {
+    return alignExactly(s, held, target, what, exact, {}, &segment).refined;
+  } catch (const InvariantError&) {
+    return -1;
+  }
 }
 
 }  // namespace
@@ -125,27 +119,19 @@ TipAlignmentStats alignTips(SegmentSphere& a, std::vector<int>& segmentA, Segmen
   const Vec3 target = slerp(a.sphere[tip[0]], b.sphere[tip[1]], 0.5);
   SegmentSphere trial[2] = {a, b};
   std::vector<int> segment[2] = {segmentA, segmentB};
-  for (int side = 0; side < 2; ++side) {
-    SegmentSphere& s = trial[side];
-    std::vector<int> held = s.parentLoop;
-    std::vector<Vec3> to;
-    for (int v : held) to.push_back(s.sphere[v]);
-    held.push_back(tip[side]);
-    to.push_back(target);
-    try {
-      alignExactly(s, held, to, what + (side == 0 ? " (A's tip)" : " (B's tip)"), exact, {}, &segment[side]);
-    } catch (const InvariantError&) {
+  int refined[2];
+  for (int side = 0; side < 2; ++side)
+    if ((refined[side] = moveTip(trial[side], segment[side], tip[side], target,
+                                 what + (side == 0 ? " (A's tip)" : " (B's tip)"), exact)) < 0)
       return stats;
-    }
-  }
-  const LeafMorph before = leafMorph(a, b, placement), after = leafMorph(trial[0], trial[1], placement);
+  const PairMorph before = pairMorph(a, b, placement), after = pairMorph(trial[0], trial[1], placement);
   stats.foldsBefore = before.folds, stats.foldsAfter = after.folds;
   stats.sizeShapeBefore = before.sizeShape, stats.sizeShapeAfter = after.sizeShape;
-  const bool better = after.folds < before.folds || after.sizeShape < (1 - options.minGain) * before.sizeShape;
-  if (!better || after.folds > before.folds || after.sizeShape > before.sizeShape) return stats;
+  if (!better(before, after, options.minGain)) return stats;
   a = std::move(trial[0]), b = std::move(trial[1]);
   segmentA = std::move(segment[0]), segmentB = std::move(segment[1]);
   stats.aligned = true;
+  stats.refinedA = refined[0], stats.refinedB = refined[1];
   return stats;
 }
 

@@ -57,6 +57,7 @@ struct TipAlignmentStats {
   double sizeShapeBefore = 0, sizeShapeAfter = 0;  // its Σ ε(½), as sampled
   bool aligned = false;  // whether the tips moved (not: near, turned apart, the sampled morph
                          // not better, or a fold on the way)
+  int refinedA = 0, refinedB = 0;  // edges the move split on each side (if aligned)
 };
 
 /// The tip of a leaf's sphere: its own vertex (VertexRole::Own, off the parent loop) farthest in

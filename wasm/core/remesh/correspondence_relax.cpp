@@ -5,11 +5,11 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <unordered_map>
 
 #include "mesh/predicates.h"
 #include "remesh/morph_metrics.h"
 #include "remesh/sphere_overlay.h"
+#include "sphere/sphere_locator.h"
 #include "sphere/spherical_geometry.h"
 
 namespace sm {
@@ -41,69 +41,25 @@ bool arcMeetsTriangle(const Vec3& p, const Vec3& q, const std::array<Vec3, 3>& t
 // against walking the whole sphere (on quadruped↔fox a moving triangle overlaps at most 39).
 constexpr std::size_t kMaxOverlap = 256;
 
-// The fixed side's sphere as a surface to look points up in: a visibility walk over its closed
-// mesh, and the 3D point (placed) at a place on it.
+// The fixed side's sphere as a surface to look points up in (sphere_locator.h, B's placed), with
+// what the fold term needs besides: the triangles' normals, their maps extended, and the
+// triangles that overlap a moving one.
 class SurfaceOnSphere {
  public:
-  SurfaceOnSphere(const SegmentSphere& s, const Similarity* placement) : s_(s) {
-    const std::size_t T = s.triangles.size();
-    next_.assign(T, {-1, -1, -1});
-    std::unordered_map<std::uint64_t, std::pair<int, int>> open;
-    auto key = [](int u, int v) { return (std::uint64_t(std::uint32_t(u)) << 32) | std::uint32_t(v); };
-    for (std::size_t f = 0; f < T; ++f)
-      for (int k = 0; k < 3; ++k) {
-        const int u = s.triangles[f][k], v = s.triangles[f][(k + 1) % 3];
-        if (const auto back = open.find(key(v, u)); back != open.end()) {
-          next_[f][k] = back->second.first;
-          next_[back->second.first][back->second.second] = static_cast<int>(f);
-          open.erase(back);
-        } else {
-          open.emplace(key(u, v), std::pair{int(f), k});
-        }
-      }
-    if (!open.empty()) throw InvariantError("correspondence relaxation: a sphere of the pair is not closed");
-    position_.reserve(s.position.size());
-    for (const Vec3& p : s.position) position_.push_back(placement ? placement->apply(p) : p);
-    normal_.reserve(T);
+  SurfaceOnSphere(const SegmentSphere& s, const Similarity* placement)
+      : s_(s), at_(s, placed(s, placement), "correspondence relaxation: a sphere of the pair") {
+    normal_.reserve(s.triangles.size());
     for (const auto& [i, j, k] : s.triangles) {
-      const Vec3 n = (position_[j] - position_[i]).cross(position_[k] - position_[i]);
+      const Vec3 n = (at_.surface(j) - at_.surface(i)).cross(at_.surface(k) - at_.surface(i));
       normal_.push_back(n.norm() > 0 ? Vec3(n.normalized()) : Vec3::Zero());
     }
   }
 
-  /// The triangle containing unit p, walking from `from` (every triangle tried if the walk
-  /// cycles, as it can on a non-Delaunay mesh); −1 if none contains it.
-  int locate(const Vec3& p, int from) const {
-    int f = from < 0 ? 0 : from;
-    unsigned turn = 0;
-    for (std::size_t step = 0; step < 4 * s_.triangles.size() + 16; ++step) {
-      bool moved = false;
-      for (int i = 0; i < 3 && !moved; ++i) {
-        const int k = int((i + turn) % 3);
-        if (orientSphere(s_.sphere[s_.triangles[f][k]], s_.sphere[s_.triangles[f][(k + 1) % 3]], p) < 0) {
-          f = next_[f][k];
-          moved = true;
-        }
-      }
-      if (!moved) return f;
-      ++turn;
-    }
-    for (std::size_t g = 0; g < s_.triangles.size(); ++g) {
-      const auto& [i, j, k] = s_.triangles[g];
-      if (orientSphere(s_.sphere[i], s_.sphere[j], p) >= 0 && orientSphere(s_.sphere[j], s_.sphere[k], p) >= 0 &&
-          orientSphere(s_.sphere[k], s_.sphere[i], p) >= 0)
-        return static_cast<int>(g);
-    }
-    return -1;
-  }
-
-  bool isOwn(int f) const { return s_.triangleRole[f] == Role::Own; }
+  /// The triangle containing unit p, walking from `from`; −1 if none contains it.
+  int locate(const Vec3& p, int from) const { return at_.locate(p, from); }
   /// The surface point at p, in triangle f.
-  Vec3 point(int f, const Vec3& p) const {
-    const auto& [i, j, k] = s_.triangles[f];
-    const Vec3 w = sphereBarycentric(p, s_.sphere[i], s_.sphere[j], s_.sphere[k]);
-    return w.x() * position_[i] + w.y() * position_[j] + w.z() * position_[k];
-  }
+  Vec3 point(int f, const Vec3& p) const { return at_.point(f, p); }
+  bool isOwn(int f) const { return s_.triangleRole[f] == Role::Own; }
   /// The point that triangle f's own linear map puts at p, inside f or not (central-projection
   /// weights, extrapolated): with it, the overlay piece that f shares with a moving triangle
   /// carries the map of the moving triangle's corners to these points.
@@ -113,7 +69,7 @@ class SurfaceOnSphere {
     const Vec3 w(p.dot(b.cross(c)), a.dot(p.cross(c)), a.dot(b.cross(p)));
     const double sum = w.sum();
     if (!(sum > 0)) return point(f, p);
-    return (w.x() * position_[i] + w.y() * position_[j] + w.z() * position_[k]) / sum;
+    return (w.x() * at_.surface(i) + w.y() * at_.surface(j) + w.z() * at_.surface(k)) / sum;
   }
   const Vec3& normal(int f) const { return normal_[f]; }
 
@@ -131,7 +87,7 @@ class SurfaceOnSphere {
     for (std::size_t n = 0; n < out.size() && out.size() < kMaxOverlap; ++n) {
       const auto& tri = s_.triangles[out[n]];
       for (int k = 0; k < 3; ++k) {
-        const int g = next_[out[n]][k];
+        const int g = at_.neighbour(out[n], k);
         if (std::find(out.begin(), out.end(), g) != out.end()) continue;
         if (arcMeetsTriangle(s_.sphere[tri[k]], s_.sphere[tri[(k + 1) % 3]], t)) out.push_back(g);
       }
@@ -139,9 +95,16 @@ class SurfaceOnSphere {
   }
 
  private:
+  static std::vector<Vec3> placed(const SegmentSphere& s, const Similarity* placement) {
+    std::vector<Vec3> out;
+    out.reserve(s.position.size());
+    for (const Vec3& p : s.position) out.push_back(placement ? placement->apply(p) : p);
+    return out;
+  }
+
   const SegmentSphere& s_;
-  std::vector<std::array<int, 3>> next_;
-  std::vector<Vec3> position_, normal_;
+  SphereLocator at_;
+  std::vector<Vec3> normal_;
 };
 
 int ownTriangles(const SegmentSphere& s) {
