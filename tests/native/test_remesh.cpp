@@ -384,6 +384,11 @@ TEST(MorphMetrics, SizeShapeOfEquation73AndTheBlendedFigures) {
   EXPECT_EQ(turn.inverted.back(), 0);
   EXPECT_EQ(turn.invertedMorphedMax, 1);
   EXPECT_GT(turn.sizeShapeMax, 0.5);
+  // Per triangle: where it folds, and its ε at ½ (the mean of one triangle).
+  EXPECT_EQ(turn.invertedAtSomeU, std::vector<uint8_t>{1});
+  ASSERT_EQ(turn.sizeShapeU05.size(), 1u);
+  EXPECT_EQ(turn.sizeShapeU05[0], turn.sizeShapeMeanU05);
+  EXPECT_EQ(same.invertedAtSomeU, std::vector<uint8_t>(mesh.t.size(), 0));
 }
 
 // The fold test of the repair: a triangle mapped by T = diag(−k·s, −s/k) in its plane (both ends

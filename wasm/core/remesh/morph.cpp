@@ -48,6 +48,17 @@ nlohmann::json morphToJson(const Morph& m, const Alignment& alignment) {
   j["size_shape_by_u"] = f.sizeShapeMean;
   j["inverted_by_u"] = f.inverted;
   j["measured_triangles"] = f.measuredTriangles;
+  // Per major sphere: where its triangles fold and stretch.
+  std::vector<int> invertedAnyU(alignment.pairs.size(), 0);
+  std::vector<double> sizeShapeSum(alignment.pairs.size(), 0);
+  for (std::size_t t = 0; t < m.common.trianglePair.size() && t < f.invertedAtSomeU.size(); ++t) {
+    invertedAnyU[m.common.trianglePair[t]] += f.invertedAtSomeU[t];
+    sizeShapeSum[m.common.trianglePair[t]] += f.sizeShapeU05[t];
+  }
+  for (std::size_t p = 0; p < alignment.pairs.size() && p < j["spheres"].size(); ++p) {
+    j["spheres"][p]["inverted_any_u"] = invertedAnyU[p];
+    j["spheres"][p]["size_shape_sum_u05"] = sizeShapeSum[p];
+  }
   const Similarity& p = alignment.placement;
   j["placement"] = {{"scale", p.scale},
                     {"rotation_angle", Eigen::AngleAxisd(p.rotation).angle()},

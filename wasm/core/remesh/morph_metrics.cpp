@@ -25,6 +25,8 @@ MorphFigures measureMorph(std::span<const Vec3> a, std::span<const Vec3> b, std:
     normalB.push_back(nb.normalized());
   }
   out.measuredTriangles = static_cast<int>(kept.size());
+  out.invertedAtSomeU.assign(triangles.size(), 0);
+  out.sizeShapeU05.assign(triangles.size(), 0);
   std::vector<Vec3> x(a.size());
   for (int step = 0; step <= 10; ++step) {
     const double u = step / 10.0;
@@ -34,10 +36,14 @@ MorphFigures measureMorph(std::span<const Vec3> a, std::span<const Vec3> b, std:
     for (std::size_t n = 0; n < kept.size(); ++n) {
       const auto& [i, j, k] = triangles[kept[n]];
       const Vec3 nx = (x[j] - x[i]).cross(x[k] - x[i]);
-      inverted += nx.dot(u * normalA[n] + (1 - u) * normalB[n]) < 0;
+      const bool turned = nx.dot(u * normalA[n] + (1 - u) * normalB[n]) < 0;
+      inverted += turned;
+      out.invertedAtSomeU[kept[n]] |= turned;
       if (step == 0 || step == 10) continue;  // ε is 0 at both ends
-      sum += u * sizeShapeDistortion(a[i], a[j], a[k], x[i], x[j], x[k]) +
-             (1 - u) * sizeShapeDistortion(b[i], b[j], b[k], x[i], x[j], x[k]);
+      const double e = u * sizeShapeDistortion(a[i], a[j], a[k], x[i], x[j], x[k]) +
+                       (1 - u) * sizeShapeDistortion(b[i], b[j], b[k], x[i], x[j], x[k]);
+      sum += e;
+      if (step == 5) out.sizeShapeU05[kept[n]] = e;
     }
     const double mean = kept.empty() ? 0 : sum / double(kept.size());
     out.u.push_back(u);

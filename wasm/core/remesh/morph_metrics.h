@@ -7,6 +7,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -23,6 +24,10 @@ struct MorphFigures {
   double sizeShapeMax = 0;            // the largest mean over u = 0.1 … 0.9
   int invertedMorphedMax = 0;         // the most inverted triangles over u = 0 … 1
   int measuredTriangles = 0;          // the triangles not degenerate at either end
+  /// Per triangle: whether it is inverted at some u, and its blended ε at u = ½ (both 0 for a
+  /// triangle not measured), to see where the morph folds and stretches.
+  std::vector<uint8_t> invertedAtSomeU;
+  std::vector<double> sizeShapeU05;
 };
 
 /// Figures of the morph between the two sides `a` and `b` (B placed) of one triangle mesh.
