@@ -5,7 +5,6 @@
 
 namespace sm {
 
-// Ericson, Real-Time Collision Detection, §5.1.5: which Voronoi region of the triangle p is in.
 Vec3 planarBarycentric(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
   const Vec3 e0 = b - a, e1 = c - a, d = p - a;
   const double d00 = e0.dot(e0), d01 = e0.dot(e1), d11 = e1.dot(e1), d20 = d.dot(e0), d21 = d.dot(e1);
@@ -17,6 +16,7 @@ Vec3 planarBarycentric(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& 
   return out / out.sum();
 }
 
+// Ericson, Real-Time Collision Detection, §5.1.5: which Voronoi region of the triangle p is in.
 Vec3 closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
   const Vec3 ab = b - a, ac = c - a, ap = p - a;
   const double d1 = ab.dot(ap), d2 = ac.dot(ap);

@@ -47,7 +47,7 @@ constexpr std::size_t kMaxOverlap = 256;
 class SurfaceOnSphere {
  public:
   SurfaceOnSphere(const SegmentSphere& s, const Similarity* placement)
-      : s_(s), at_(s, placed(s, placement), "correspondence relaxation: a sphere of the pair") {
+      : at_(s, placed(s, placement), "correspondence relaxation: a sphere of the pair") {
     normal_.reserve(s.triangles.size());
     for (const auto& [i, j, k] : s.triangles) {
       const Vec3 n = (at_.surface(j) - at_.surface(i)).cross(at_.surface(k) - at_.surface(i));
@@ -59,13 +59,14 @@ class SurfaceOnSphere {
   int locate(const Vec3& p, int from) const { return at_.locate(p, from); }
   /// The surface point at p, in triangle f.
   Vec3 point(int f, const Vec3& p) const { return at_.point(f, p); }
-  bool isOwn(int f) const { return s_.triangleRole[f] == Role::Own; }
+  bool isOwn(int f) const { return at_.sphere().triangleRole[f] == Role::Own; }
   /// The point that triangle f's own linear map puts at p, inside f or not (central-projection
   /// weights, extrapolated): with it, the overlay piece that f shares with a moving triangle
   /// carries the map of the moving triangle's corners to these points.
   Vec3 extended(int f, const Vec3& p) const {
-    const auto& [i, j, k] = s_.triangles[f];
-    const Vec3 &a = s_.sphere[i], &b = s_.sphere[j], &c = s_.sphere[k];
+    const SegmentSphere& s = at_.sphere();
+    const auto& [i, j, k] = s.triangles[f];
+    const Vec3 &a = s.sphere[i], &b = s.sphere[j], &c = s.sphere[k];
     const Vec3 w(p.dot(b.cross(c)), a.dot(p.cross(c)), a.dot(b.cross(p)));
     const double sum = w.sum();
     if (!(sum > 0)) return point(f, p);
@@ -78,6 +79,7 @@ class SurfaceOnSphere {
   /// Appends to `out` (cleared first).
   void overlapping(const std::array<Vec3, 3>& t, const std::array<int, 3>& seeds, std::vector<int>& out) const {
     out.clear();
+    const SegmentSphere& s = at_.sphere();
     if (seeds[0] >= 0 && seeds[0] == seeds[1] && seeds[1] == seeds[2]) {  // three corners in one convex triangle
       out.push_back(seeds[0]);
       return;
@@ -85,11 +87,11 @@ class SurfaceOnSphere {
     for (int g : seeds)
       if (g >= 0 && std::find(out.begin(), out.end(), g) == out.end()) out.push_back(g);
     for (std::size_t n = 0; n < out.size() && out.size() < kMaxOverlap; ++n) {
-      const auto& tri = s_.triangles[out[n]];
+      const auto& tri = s.triangles[out[n]];
       for (int k = 0; k < 3; ++k) {
         const int g = at_.neighbour(out[n], k);
         if (std::find(out.begin(), out.end(), g) != out.end()) continue;
-        if (arcMeetsTriangle(s_.sphere[tri[k]], s_.sphere[tri[(k + 1) % 3]], t)) out.push_back(g);
+        if (arcMeetsTriangle(s.sphere[tri[k]], s.sphere[tri[(k + 1) % 3]], t)) out.push_back(g);
       }
     }
   }
@@ -102,7 +104,6 @@ class SurfaceOnSphere {
     return out;
   }
 
-  const SegmentSphere& s_;
   SphereLocator at_;
   std::vector<Vec3> normal_;
 };

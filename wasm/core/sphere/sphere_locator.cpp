@@ -1,34 +1,20 @@
 #include "sphere/sphere_locator.h"
 
-#include <cstdint>
-#include <unordered_map>
 #include <utility>
 
 #include "common/error.h"
 #include "mesh/predicates.h"
+#include "segment/dual_graph.h"
 #include "sphere/spherical_geometry.h"
 
 namespace sm {
 
 SphereLocator::SphereLocator(const SegmentSphere& s, std::vector<Vec3> surface, const std::string& what)
-    : s_(s), surface_(std::move(surface)) {
+    : s_(s), next_(triangleNeighbors(s.triangles)), surface_(std::move(surface)) {
   if (surface_.size() != s.sphere.size()) throw InvariantError(what + ": one surface point per sphere vertex expected");
-  const std::size_t T = s.triangles.size();
-  next_.assign(T, {-1, -1, -1});
-  std::unordered_map<std::uint64_t, std::pair<int, int>> open;
-  auto key = [](int u, int v) { return (std::uint64_t(std::uint32_t(u)) << 32) | std::uint32_t(v); };
-  for (std::size_t f = 0; f < T; ++f)
-    for (int k = 0; k < 3; ++k) {
-      const int u = s.triangles[f][k], v = s.triangles[f][(k + 1) % 3];
-      if (const auto back = open.find(key(v, u)); back != open.end()) {
-        next_[f][k] = back->second.first;
-        next_[back->second.first][back->second.second] = static_cast<int>(f);
-        open.erase(back);
-      } else {
-        open.emplace(key(u, v), std::pair{int(f), k});
-      }
-    }
-  if (!open.empty()) throw InvariantError(what + " is not closed");
+  for (const auto& across : next_)
+    for (int g : across)
+      if (g < 0) throw InvariantError(what + " is not closed");
 }
 
 int SphereLocator::locate(const Vec3& p, int from) const {
