@@ -454,6 +454,22 @@ void expectBijectiveSpheres(const sm::Character& c) {
     EXPECT_TRUE(j.contains(key)) << key;
   for (const char* key : {"joint", "vertices", "triangles", "inverted", "area_within_2", "angle_mean_abs"})
     EXPECT_TRUE(j["spheres"][0].contains(key)) << key;
+  // Where the time went: disjoint phases inside each sphere's seconds, and every sphere inserts
+  // and relaxes.
+  const char* phases[] = {"decimate", "project", "insert", "pair_relax", "amse", "relax", "untwist", "check"};
+  double total = 0;
+  for (const char* phase : phases) {
+    ASSERT_TRUE(j["phase_seconds"].contains(phase)) << phase;
+    EXPECT_GE(j["phase_seconds"][phase].get<double>(), 0) << phase;
+    total += j["phase_seconds"][phase].get<double>();
+  }
+  EXPECT_LE(total, p.seconds);
+  for (const sm::SegmentSphere& s : p.spheres) {
+    const sm::SpherePhaseSeconds& f = s.figures.phases;
+    EXPECT_LE(f.decimate + f.project + f.insert + f.pairRelax + f.amse + f.relax + f.untwist + f.check, s.figures.seconds);
+    EXPECT_GT(f.insert, 0);
+    EXPECT_GT(f.relax, 0);
+  }
   testing::Test::RecordProperty("area_within_2", std::to_string(p.totals.areaWithin2));
 }
 

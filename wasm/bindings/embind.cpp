@@ -4,7 +4,6 @@
 #include <emscripten/bind.h>
 #include <emscripten/val.h>
 
-#include <chrono>
 #include <exception>
 #include <limits>
 #include <optional>
@@ -14,6 +13,7 @@
 #include "align/align_json.h"
 #include "align/hierarchical_alignment.h"
 #include "common/error.h"
+#include "common/stopwatch.h"
 #include "io/gltf_load.h"
 #include "io/morph_glb.h"
 #include "io/summary.h"
@@ -237,7 +237,7 @@ class Core {
   /// Progress: stages "merge A", "merge B", "align", "remesh", "simplify", "measure", "write".
   std::string morph(const std::string& pairingJson, const std::string& optionsJson, const emscripten::val& progress) {
     return guarded([&] {
-      const auto started = std::chrono::steady_clock::now();
+      const sm::Stopwatch watch;
       const json given = optionsObject(optionsJson, "morph options");
       const sm::AlignOptions options = alignOptionsFrom(given);
       sm::MorphOptions morphOptions;
@@ -255,7 +255,7 @@ class Core {
       j["mode"] = options.piecewise ? "piecewise" : "hierarchical";
       j["align_seconds"] = alignment_->seconds;
       j["glb_bytes"] = glb.size();
-      j["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+      j["seconds"] = watch.seconds();
       morphGlb_ = std::move(glb);
       return json{{"ok", true}, {"morph", j}}.dump();
     });

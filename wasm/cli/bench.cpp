@@ -1,13 +1,13 @@
 #include "bench.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
 
 #include "builtin/builtin.h"
 #include "common/error.h"
+#include "common/stopwatch.h"
 #include "io/gltf_load.h"
 #include "io/gltf_save.h"
 #include "mesh/topology.h"
@@ -20,9 +20,9 @@ namespace {
 double bestSeconds(int repeats, const std::function<void()>& work) {
   double best = 1e300;
   for (int r = 0; r < repeats; ++r) {
-    const auto t0 = std::chrono::steady_clock::now();
+    const sm::Stopwatch watch;
     work();
-    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    best = std::min(best, watch.seconds());
   }
   return best;
 }
@@ -93,13 +93,21 @@ int bench(const std::vector<std::string>& args) {
         try {
           sm::SphereParameterization p;
           double best = 0;
+          sm::SpherePhaseSeconds phases;  // of the fastest run
           for (int r = 0; r < kRepeats; ++r) {
             p = single ? sm::parameterizeSingleSphere(c) : sm::parameterizeHierarchical(c, seg);
-            best = r == 0 ? p.seconds : std::min(best, p.seconds);
+            if (r == 0 || p.seconds < best) best = p.seconds, phases = p.totals.phases;
           }
           std::printf("%-24s %-9s %9d %10.4f %14.0f   area within 2: %.3f, fallbacks %d\n", name.c_str(), label,
                       p.totals.ownTriangles, best, p.totals.ownTriangles / best, p.totals.areaWithin2,
                       p.totals.fallbackInsertions);
+          // Where the time goes, as shares of the stage's seconds.
+          const double share = 100 / best;
+          std::printf("%-24s %-9s   decimate %.0f%%, project %.0f%%, insert %.0f%%, pair relax %.0f%%, amse %.0f%%, "
+                      "relax %.0f%%, untwist %.0f%%, check %.0f%%\n",
+                      "", "", phases.decimate * share, phases.project * share, phases.insert * share,
+                      phases.pairRelax * share, phases.amse * share, phases.relax * share, phases.untwist * share,
+                      phases.check * share);
         } catch (const std::exception& e) {
           std::printf("%-24s %-9s %9d %10s   (failed: %s)\n", name.c_str(), label, triangles, "-", e.what());
         }

@@ -28,7 +28,6 @@
 //
 // FILE may be a .glb/.gltf path or builtin:<id> (biped, quadruped, hexapod). Any failure prints
 // "error: <what, where>" on stderr and exits with status 2.
-#include <chrono>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -45,6 +44,7 @@
 #include "bench.h"
 #include "builtin/builtin.h"
 #include "common/error.h"
+#include "common/stopwatch.h"
 #include "io/gltf_load.h"
 #include "io/gltf_save.h"
 #include "io/summary.h"
@@ -242,7 +242,7 @@ int run(const std::vector<std::string>& args) {
   if (cmd == "morph") {
     std::string output;
     bool simplify = false;
-    const auto started = std::chrono::steady_clock::now();
+    const sm::Stopwatch watch;
     const AlignArguments x = alignArguments(args, "morph", "-o OUT.glb and --simplify", [&](std::size_t& i) {
       if (args[i] == "--simplify") return simplify = true;
       if (args[i] != "-o" || i + 1 >= args.size()) return false;
@@ -262,7 +262,7 @@ int run(const std::vector<std::string>& args) {
     if (!output.empty()) sm::writeFileBytes(sm::morphGlb(morph.common, a, pa, b, pb, alignment.placement), output);
     j["mode"] = options.piecewise ? "piecewise" : "hierarchical";
     j["align_seconds"] = alignment.seconds;
-    j["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    j["seconds"] = watch.seconds();
     if (json) {
       std::cout << j.dump() << "\n";
     } else {

@@ -1,7 +1,6 @@
 #include "align/hierarchical_alignment.h"
 
 #include <algorithm>
-#include <chrono>
 #include <exception>
 #include <cmath>
 #include <string>
@@ -17,6 +16,7 @@
 #include "align/loop_separation.h"
 #include "align/piecewise_roll.h"
 #include "common/error.h"
+#include "common/stopwatch.h"
 #include "sphere/sphere_check.h"
 #include "sphere/sphere_metrics.h"
 #include "sphere/spherical_geometry.h"
@@ -644,7 +644,7 @@ void alignMerged(Alignment& out, const AlignOptions& options, const ProgressFn& 
 Alignment alignCharacters(const SphereParameterization& pa, const SphereParameterization& pb, const MajorPairs& major,
                           const Similarity& placement, const AlignOptions& options, const ProgressFn& progress) {
   options.validate();
-  const auto started = std::chrono::steady_clock::now();
+  const Stopwatch watch;
   Alignment merged = mergeBoth(pa, pb, major, options, progress);
   merged.placement = placement;
   auto align = [&](bool layout, bool untwist, double window, bool childTwist) {
@@ -656,7 +656,7 @@ Alignment alignCharacters(const SphereParameterization& pa, const SphereParamete
     Alignment out = merged;
     out.boneAxisWindow = window;
     alignMerged(out, o, progress);
-    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    out.seconds = watch.seconds();
     return out;
   };
   // The attempts, in order, all from one merge; the first that goes through is the answer, and

@@ -1,7 +1,6 @@
 #include "remesh/common_mesh.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -10,6 +9,7 @@
 #include <utility>
 
 #include "common/error.h"
+#include "common/stopwatch.h"
 #include "mesh/surface_distance.h"
 #include "mesh/weld.h"
 #include "sphere/spherical_geometry.h"
@@ -115,7 +115,7 @@ std::optional<std::vector<int>> matchPoints(const std::vector<Vec3>& from, const
 CommonMesh buildCommonMesh(const Alignment& al, const SphereParameterization& pa, const SphereParameterization& pb,
                            const CommonMeshOptions& options, const ProgressFn& progress) {
   options.validate();
-  const auto started = std::chrono::steady_clock::now();
+  const Stopwatch watch;
   const MajorPairs& major = al.major;
   const int P = static_cast<int>(al.pairs.size());
   if (P != int(major.pairs.size())) throw InputError("remesh: the alignment's pairs do not match its major pairs");
@@ -228,7 +228,7 @@ CommonMesh buildCommonMesh(const Alignment& al, const SphereParameterization& pa
   }
   for (const Vec3& x : out.positionB)
     if (std::isnan(x[0])) throw InvariantError("remesh: a loop vertex is on no sphere's own triangles");
-  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  out.seconds = watch.seconds();
   return out;
 }
 

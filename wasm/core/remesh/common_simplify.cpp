@@ -1,11 +1,11 @@
 #include "remesh/common_simplify.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <queue>
 
 #include "common/error.h"
+#include "common/stopwatch.h"
 #include "mesh/weld.h"
 #include "remesh/morph_metrics.h"
 
@@ -51,7 +51,7 @@ SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization&
                                  const Similarity& placement, const SimplifyOptions& options,
                                  const std::function<void(double)>& progress) {
   options.validate();
-  const auto started = std::chrono::steady_clock::now();
+  const Stopwatch watch;
   const int V = static_cast<int>(mesh.positionA.size()), T = static_cast<int>(mesh.triangles.size());
   SimplifyStats st;
   st.trianglesBefore = T;
@@ -239,7 +239,7 @@ SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization&
   }
   st.trianglesAfter = static_cast<int>(mesh.triangles.size());
   st.verticesAfter = static_cast<int>(mesh.positionA.size());
-  st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  st.seconds = watch.seconds();
   return st;
 }
 

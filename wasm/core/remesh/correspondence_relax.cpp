@@ -1,11 +1,11 @@
 #include "remesh/correspondence_relax.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <numbers>
 
+#include "common/stopwatch.h"
 #include "mesh/predicates.h"
 #include "remesh/morph_metrics.h"
 #include "remesh/sphere_overlay.h"
@@ -394,10 +394,10 @@ CorrespondenceRelaxStats relaxCorrespondence(AlignedPair& pair, const Similarity
                                              const std::function<void(double)>& progress) {
   options.validate();
   if (!options.enabled) return {};
-  const auto started = std::chrono::steady_clock::now();
+  const Stopwatch watch;
   const int side = ownTriangles(pair.b.aligned) > ownTriangles(pair.a.aligned) ? 1 : 0;
   CorrespondenceRelaxStats stats = SideRelaxation(pair, side, placement, options).run(progress);
-  stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  stats.seconds = watch.seconds();
   return stats;
 }
 

@@ -1,12 +1,12 @@
 #include "remesh/fold_slide.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <initializer_list>
 #include <numbers>
 
 #include "common/error.h"
+#include "common/stopwatch.h"
 #include "mesh/surface_distance.h"
 #include "mesh/weld.h"
 #include "remesh/morph_metrics.h"
@@ -112,7 +112,7 @@ FoldSlideStats slideFoldingVertices(CommonMesh& mesh, const SphereParameterizati
                                     const SphereParameterization& pb, const Similarity& placement,
                                     const FoldSlideOptions& options, const std::function<void(double)>& progress) {
   options.validate();
-  const auto started = std::chrono::steady_clock::now();
+  const Stopwatch watch;
   const int V = static_cast<int>(mesh.positionA.size()), T = static_cast<int>(mesh.triangles.size());
   std::vector<Vec3>* x[2] = {&mesh.positionA, &mesh.positionB};
   std::vector<SurfacePoint>* corners[2] = {&mesh.cornerA, &mesh.cornerB};
@@ -411,7 +411,7 @@ FoldSlideStats slideFoldingVertices(CommonMesh& mesh, const SphereParameterizati
     }
     if (changed == 0) break;
   }
-  st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  st.seconds = watch.seconds();
   return st;
 }
 

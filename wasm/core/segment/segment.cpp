@@ -1,13 +1,13 @@
 #include "segment/segment.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <map>
 #include <numeric>
 #include <set>
 
 #include "common/error.h"
+#include "common/stopwatch.h"
 #include "mesh/topology.h"
 #include "segment/boundary_loops.h"
 #include "segment/compliance.h"
@@ -131,7 +131,7 @@ void mergeIntoParent(std::vector<WorkSegment>& segs, std::vector<int>& jointSegm
 }  // namespace
 
 Segmentation segmentCharacter(const Character& character, const SegmentOptions& options, const ProgressFn& progress) {
-  const auto start = std::chrono::steady_clock::now();
+  const Stopwatch watch;
   options.validate();
   requireSegmentableSurface(character);
   const Skeleton& skeleton = character.skeleton;
@@ -402,7 +402,7 @@ Segmentation segmentCharacter(const Character& character, const SegmentOptions& 
   seg.boundaryBalance = boundaryBalance(seg);
   seg.boundaryBalanceNaive = naiveBoundaryBalance(character.mesh, character.skin);
   seg.zigzag = medianZigzag(seg);
-  seg.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  seg.seconds = watch.seconds();
   report(progress, "segment", 1.0);
   return seg;
 }

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "common/error.h"
+#include "common/stopwatch.h"
 #include "mesh/predicates.h"
 #include "sphere/kernel_center.h"
 #include "sphere/sphere_check.h"
@@ -157,6 +158,7 @@ void embedProgressively(SegmentSphere& sphere, ProgressiveMesh& mesh, const Embe
   std::vector<std::array<Vec3, 3>> samples;
   std::vector<int> ring;
   std::vector<std::array<Vec3, 2>> edges;
+  SpherePhaseSeconds& phases = sphere.figures.phases;
   int inserted = 0;
   // Places v1 of the split just made (see embed.h): 0 with the shape margin, 1 without, -1 not.
   auto place = [&](const CollapseRecord& r) {
@@ -186,10 +188,15 @@ void embedProgressively(SegmentSphere& sphere, ProgressiveMesh& mesh, const Embe
       else sphere.sphere[v1] = centre;  // the deepest point beats a placement without margin
     }
     sphere.figures.fallbackInsertions += placed == 1;
-    if (placed >= 0) relaxPair(sphere, mesh, search, v1, v2, samples, ring);
+    if (placed >= 0) {
+      ScopedSeconds timed(phases.pairRelax);
+      relaxPair(sphere, mesh, search, v1, v2, samples, ring);
+    }
     return placed;
   };
   while (mesh.splitsLeft() > 0) {
+    const Stopwatch insertion;
+    const double pairRelaxBefore = phases.pairRelax;
     CollapseRecord r = mesh.splitLast();
     if (options.areaScale == EmbedOptions::AreaScale::Sphere && (inserted % 32) == 0)
       search.setAreaScale(sphereAreaScale(sphere, mesh));
@@ -208,12 +215,19 @@ void embedProgressively(SegmentSphere& sphere, ProgressiveMesh& mesh, const Embe
       throw InvariantError("no valid position for vertex " + std::to_string(r.from) + " next to " + std::to_string(r.to) +
                            " on the sphere of segment " + std::to_string(sphere.segment));
     if (options.checkEveryStep) requireBijective(sphere, &mesh, "after an insertion");
+    phases.insert += insertion.seconds() - (phases.pairRelax - pairRelaxBefore);
     ++inserted;
     if (mesh.activeVertices() >= nextOptimize && mesh.splitsLeft() > 0) {
       if (options.areaScale == EmbedOptions::AreaScale::Sphere) search.setAreaScale(sphereAreaScale(sphere, mesh));
       search.setShape(options.optimizeShape);
-      optimizeVertexDistribution(sphere, mesh, search, options.amse, check);
-      relaxDistortion(sphere, mesh, options.relax, {}, check);
+      {
+        ScopedSeconds timed(phases.amse);
+        optimizeVertexDistribution(sphere, mesh, search, options.amse, check);
+      }
+      {
+        ScopedSeconds timed(phases.relax);
+        relaxDistortion(sphere, mesh, options.relax, {}, check);
+      }
       search.setShape(options.kernel.shape);
       while (nextOptimize <= mesh.activeVertices()) nextOptimize *= options.optimizeRatio;
     }
@@ -223,9 +237,13 @@ void embedProgressively(SegmentSphere& sphere, ProgressiveMesh& mesh, const Embe
   AmseOptions last = options.amse;
   last.maxSweeps = options.finalSweeps;
   search.setShape(options.optimizeShape);
-  optimizeVertexDistribution(sphere, mesh, search, last, check);
+  {
+    ScopedSeconds timed(phases.amse);
+    optimizeVertexDistribution(sphere, mesh, search, last, check);
+  }
   DistortionRelaxOptions relax = options.relax;
   if (relax.maxSweeps > 0) relax.maxSweeps = options.finalRelaxSweeps;
+  ScopedSeconds timed(phases.relax);
   relaxDistortion(sphere, mesh, relax, {}, check);
 }
 

@@ -1,9 +1,9 @@
 #include "sphere/parameterize.h"
 
 #include <algorithm>
-#include <chrono>
 
 #include "common/error.h"
+#include "common/stopwatch.h"
 #include "segment/segment.h"
 #include "sphere/base_shape.h"
 #include "sphere/segment_sphere_mesh.h"
@@ -35,42 +35,52 @@ void SphereParamOptions::validate() const {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
 // Decimate, project, embed, check, measure one sphere.
 void parameterizeSphere(SegmentSphere& sphere, const Skeleton& skeleton, const SphereParamOptions& options,
                         const std::function<void(double)>& progress) {
-  const auto t0 = Clock::now();
+  const Stopwatch watch;
+  SpherePhaseSeconds& phases = sphere.figures.phases;
   ProgressiveMesh mesh(static_cast<int>(sphere.vertexSource.size()), sphere.triangles);
   if (options.embed.checkEveryStep) {
     const auto problems = mesh.validate();
     if (!problems.empty()) throw InvariantError(std::string("sphere mesh invalid: ") + problems.front());
   }
-  decimateToBaseShape(sphere, mesh, options.decimate);
+  {
+    ScopedSeconds timed(phases.decimate);
+    decimateToBaseShape(sphere, mesh, options.decimate);
+  }
   if (progress) progress(0.3);
-  projectBaseShape(sphere, mesh, skeleton);
+  {
+    ScopedSeconds timed(phases.project);
+    projectBaseShape(sphere, mesh, skeleton);
+  }
   embedProgressively(sphere, mesh, options.embed, [&](double f) {
     if (progress) progress(0.3 + 0.7 * f);
   });
   SM_ASSERT(mesh.triangles() == sphere.triangles, "embedding restores the full mesh");
-  const ShieldUntwistStats untwisted = untwistShields(sphere, options.untwist);
-  sphere.figures.shieldTwistBefore = untwisted.before;
-  sphere.figures.shieldTwistAfter = untwisted.after;
-  if (untwisted.rounds > 0) {
-    DistortionRelaxOptions relax = options.embed.relax;
-    if (relax.maxSweeps > 0) relax.maxSweeps = options.embed.finalRelaxSweeps;
-    relaxDistortion(sphere, mesh, relax);
+  {
+    ScopedSeconds timed(phases.untwist);
+    const ShieldUntwistStats untwisted = untwistShields(sphere, options.untwist);
+    sphere.figures.shieldTwistBefore = untwisted.before;
+    sphere.figures.shieldTwistAfter = untwisted.after;
+    if (untwisted.rounds > 0) {
+      DistortionRelaxOptions relax = options.embed.relax;
+      if (relax.maxSweeps > 0) relax.maxSweeps = options.embed.finalRelaxSweeps;
+      relaxDistortion(sphere, mesh, relax);
+    }
   }
-  requireBijective(sphere, nullptr, "at the end");
+  {
+    ScopedSeconds timed(phases.check);
+    requireBijective(sphere, nullptr, "at the end");
+  }
   sphere.representativeSource = sphere.representative >= 0 ? sphere.vertexSource[sphere.representative] : -1;
-  sphere.figures.seconds = since(t0);
+  sphere.figures.seconds = watch.seconds();
   measureSphere(sphere);
 }
 
-void finish(SphereParameterization& p, Clock::time_point t0) {
+void finish(SphereParameterization& p, const Stopwatch& watch) {
   p.totals = totalFigures(p.spheres);
-  p.seconds = since(t0);
+  p.seconds = watch.seconds();
   p.trianglesPerSecond = p.seconds > 0 ? p.totals.ownTriangles / p.seconds : 0;
 }
 
@@ -79,7 +89,7 @@ void finish(SphereParameterization& p, Clock::time_point t0) {
 SphereParameterization parameterizeHierarchical(const Character& character, const Segmentation& input,
                                                 const SphereParamOptions& options, const ProgressFn& progress) {
   options.validate();
-  const auto t0 = Clock::now();
+  const Stopwatch watch;
   Segmentation seg = input;
   SphereParameterization p;
   p.mode = SphereParameterization::Mode::Hierarchical;
@@ -112,7 +122,7 @@ SphereParameterization parameterizeHierarchical(const Character& character, cons
   p.mesh = std::move(seg.mesh);
   p.skin = std::move(seg.skin);
   p.triangleSegment = std::move(seg.triangleSegment);
-  finish(p, t0);
+  finish(p, watch);
   return p;
 }
 
@@ -120,7 +130,7 @@ SphereParameterization parameterizeSingleSphere(const Character& character, cons
                                                 const ProgressFn& progress) {
   options.validate();
   requireSegmentableSurface(character);
-  const auto t0 = Clock::now();
+  const Stopwatch watch;
   SphereParameterization p;
   p.mode = SphereParameterization::Mode::SingleSphere;
   p.mesh = character.mesh;
@@ -129,7 +139,7 @@ SphereParameterization parameterizeSingleSphere(const Character& character, cons
   SegmentSphere sphere = buildWholeSphereMesh(p.mesh, character.skeleton.mainRoot());
   parameterizeSphere(sphere, character.skeleton, options, [&](double f) { report(progress, "sphere (single)", f); });
   p.spheres.push_back(std::move(sphere));
-  finish(p, t0);
+  finish(p, watch);
   return p;
 }
 

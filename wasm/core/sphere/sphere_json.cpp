@@ -1,6 +1,14 @@
 #include "sphere/sphere_json.h"
 
 namespace sm {
+namespace {
+
+nlohmann::json phasesToJson(const SpherePhaseSeconds& p) {
+  return {{"decimate", p.decimate}, {"project", p.project}, {"insert", p.insert}, {"pair_relax", p.pairRelax},
+          {"amse", p.amse},         {"relax", p.relax},     {"untwist", p.untwist}, {"check", p.check}};
+}
+
+}  // namespace
 
 nlohmann::json sphereParameterizationToJson(const SphereParameterization& p, const Skeleton& skeleton) {
   nlohmann::json spheres = nlohmann::json::array();
@@ -20,7 +28,8 @@ nlohmann::json sphereParameterizationToJson(const SphereParameterization& p, con
                        {"rings_moved_aside", f.ringsMovedAside},
                        {"shield_twist_before", f.shieldTwistBefore},
                        {"shield_twist_after", f.shieldTwistAfter},
-                       {"seconds", f.seconds}});
+                       {"seconds", f.seconds},
+                       {"phase_seconds", phasesToJson(f.phases)}});
   }
   const SphereFigures& t = p.totals;
   return {{"mode", p.mode == SphereParameterization::Mode::Hierarchical ? "hierarchical" : "single-sphere"},
@@ -37,6 +46,7 @@ nlohmann::json sphereParameterizationToJson(const SphereParameterization& p, con
           {"chords_split", p.chordsSplit},
           {"triangles", t.ownTriangles},
           {"seconds", p.seconds},
+          {"phase_seconds", phasesToJson(t.phases)},
           {"triangles_per_second", p.trianglesPerSecond}};
 }
 

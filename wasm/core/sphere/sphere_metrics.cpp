@@ -88,6 +88,7 @@ SphereFigures totalFigures(const std::vector<SegmentSphere>& spheres) {
     f.shieldTwistBefore = std::max(f.shieldTwistBefore, sphere.figures.shieldTwistBefore);
     f.shieldTwistAfter = std::max(f.shieldTwistAfter, sphere.figures.shieldTwistAfter);
     f.seconds += sphere.figures.seconds;
+    f.phases += sphere.figures.phases;
   }
   summarize(s, f);
   return f;

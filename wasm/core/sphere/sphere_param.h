@@ -24,6 +24,25 @@
 
 namespace sm {
 
+/// Where one sphere's time went, by phase of stage 2, in seconds. The phases are disjoint and
+/// run in this order; their sum is `SphereFigures::seconds` less the set-up between them.
+struct SpherePhaseSeconds {
+  double decimate = 0;   // half-edge collapses down to the base shape (decimate.h)
+  double project = 0;    // the base shape onto the cone, or by rays (base_shape.h)
+  double insert = 0;     // vertex splits placed by Eq. 5.2's kernel search (embed.h)
+  double pairRelax = 0;  // splits the sample grid missed: the new pair re-placed (embed.h)
+  double amse = 0;       // AMSE re-optimization at each level and at the end (amse_optimize.h)
+  double relax = 0;      // distortion relaxation at each level and at the end (distortion_relax.h)
+  double untwist = 0;    // shield untwisting and the relaxation after it (shield_untwist.h)
+  double check = 0;      // the final bijectivity check (sphere_check.h)
+
+  SpherePhaseSeconds& operator+=(const SpherePhaseSeconds& o) {
+    decimate += o.decimate, project += o.project, insert += o.insert, pairRelax += o.pairRelax;
+    amse += o.amse, relax += o.relax, untwist += o.untwist, check += o.check;
+    return *this;
+  }
+};
+
 struct SphereFigures {
   int inverted = 0;          // triangles (all roles) not strictly counter-clockwise on the sphere
   double areaWithin2 = 0;    // fraction of own triangles with |Eq. 7.2| <= 2 (per-sphere normalization)
@@ -36,6 +55,7 @@ struct SphereFigures {
   double shieldTwistBefore = 0;  // rad: the largest |twist| of a shield after the embedding (shield_untwist.h)
   double shieldTwistAfter = 0;   // … and after untwisting (0 where nothing was turned)
   double seconds = 0;
+  SpherePhaseSeconds phases;  // where `seconds` went
 };
 
 struct SegmentSphere {
