@@ -353,6 +353,38 @@ TEST(Predicates, NearDegenerateInputMatchesExactReference) {
   EXPECT_GT(naiveWrong3, 0);
 }
 
+// The kernel search's form: one (b, c) against many a. Same answers as orientSphere on near-
+// degenerate and random cases, and b × c as Vec3::cross computes it.
+TEST(Predicates, OrientSphereEdgeAnswersAsOrientSphere) {
+  Random rng(11);
+  int undecided = 0;
+  for (int t = 0; t < 200; ++t) {
+    const Vec3 b = rng.unitVector(), c = rng.unitVector();
+    const sm::OrientSphereEdge edge(b, c);
+    ASSERT_EQ(edge.cross(), b.cross(c));
+    const Vec3 a0 = (rng.uniform(-1, 1) * b + rng.uniform(-1, 1) * c).normalized();
+    for (int i = -3; i <= 3; ++i)
+      for (int j = -3; j <= 3; ++j)
+        for (int k = -3; k <= 3; ++k) {
+          const Vec3 a(ulps(a0.x(), i), ulps(a0.y(), j), ulps(a0.z(), k));
+          sm::resetExactPredicateCount();
+          const int expected = sm::orientSphere(a, b, c);
+          undecided += sm::exactPredicateCount() > 0;
+          ASSERT_EQ(edge.orient(a), expected) << t << " " << i << " " << j << " " << k;
+        }
+    for (int r = 0; r < 100; ++r) {
+      const Vec3 a = rng.unitVector();
+      ASSERT_EQ(edge.orient(a), sm::orientSphere(a, b, c));
+    }
+  }
+  EXPECT_GT(undecided, 0);  // the family reaches the exact path
+  // Exactly degenerate: a repeated point, and the zero edge.
+  const Vec3 b(0.6, 0.8, 0), c(0, 0, 1);
+  EXPECT_EQ(sm::OrientSphereEdge(b, c).orient(b), 0);
+  EXPECT_EQ(sm::OrientSphereEdge(b, b).orient(c), 0);
+  EXPECT_EQ(sm::OrientSphereEdge(b, c).orient(Vec3(1, 0, 0)), sm::orientSphere(Vec3(1, 0, 0), b, c));
+}
+
 // Random cases over a wide range of magnitudes, signs and zeros (exercising expansions whose
 // components span many exponents), near-degenerate and not, against the reference.
 TEST(Predicates, RandomInputMatchesExactReference) {

@@ -281,6 +281,24 @@ int orientSphere(const Vec3& a, const Vec3& b, const Vec3& c) {
   return orientSphereExact(a, b, c);
 }
 
+OrientSphereEdge::OrientSphereEdge(const Vec3& b, const Vec3& c) : b_(b), c_(c) {
+  // orientSphere's minors m0 = m0a - m0b, …, and the permanent's |m0a| + |m0b|, …
+  const double m0a = b.y() * c.z(), m0b = b.z() * c.y();
+  const double m1a = b.z() * c.x(), m1b = b.x() * c.z();
+  const double m2a = b.x() * c.y(), m2b = b.y() * c.x();
+  cross_ = Vec3(m0a - m0b, m1a - m1b, m2a - m2b);
+  permanent_ = Vec3(std::abs(m0a) + std::abs(m0b), std::abs(m1a) + std::abs(m1b), std::abs(m2a) + std::abs(m2b));
+}
+
+int OrientSphereEdge::orient(const Vec3& a) const {
+  const double det = a.x() * cross_.x() + a.y() * cross_.y() + a.z() * cross_.z();
+  const double perm = std::abs(a.x()) * permanent_.x() + std::abs(a.y()) * permanent_.y() + std::abs(a.z()) * permanent_.z();
+  const double bound = kBoundSphere * perm;
+  if (det > bound) return 1;
+  if (-det > bound) return -1;
+  return orientSphere(a, b_, c_);
+}
+
 int orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   const double adx = a.x() - d.x(), ady = a.y() - d.y(), adz = a.z() - d.z();
   const double bdx = b.x() - d.x(), bdy = b.y() - d.y(), bdz = b.z() - d.z();

@@ -33,6 +33,21 @@ namespace sm {
 /// Antisymmetric under any swap of two arguments, invariant under cyclic permutation.
 int orientSphere(const Vec3& a, const Vec3& b, const Vec3& c);
 
+/// orientSphere(a, b, c) for many a against one (b, c), as a kernel search asks it: b × c and
+/// the filter's permanent terms are computed once. The same filter on the same computed terms,
+/// so the same answers; undecided cases go to orientSphere itself.
+class OrientSphereEdge {
+ public:
+  OrientSphereEdge() = default;
+  OrientSphereEdge(const Vec3& b, const Vec3& c);
+  int orient(const Vec3& a) const;
+  /// b × c, computed as Vec3::cross does: a · cross() is the float det(a, b, c).
+  const Vec3& cross() const { return cross_; }
+
+ private:
+  Vec3 b_ = Vec3::Zero(), c_ = Vec3::Zero(), cross_ = Vec3::Zero(), permanent_ = Vec3::Zero();
+};
+
 /// Exact sign of det[a-d, b-d, c-d] (rows a-d, b-d, c-d): +1 if a, b, c run counter-clockwise
 /// seen from the side of their plane opposite to d, i.e. d lies below the plane of the
 /// counter-clockwise triangle a, b, c; -1 for the other side; 0 if the four points are exactly

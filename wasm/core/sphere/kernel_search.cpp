@@ -29,7 +29,8 @@ void KernelSearch::setVertex(int v, bool placed) {
   double sum = 0;
   for (const int* t = mesh_.vertexTrianglesBegin(v); t != mesh_.vertexTrianglesEnd(v); ++t) {
     const auto [p, q] = mesh_.oppositeEdge(*t, v);
-    corners_.push_back({p, q});
+    const Vec3 &P = sphere_[p], &Q = sphere_[q];
+    corners_.push_back({.p = p, .q = q, .edge = OrientSphereEdge(P, Q), .pDotQ = P.dot(Q), .pqChord2 = (P - Q).squaredNorm()});
     area3d_.push_back(planarArea(position_[v], position_[p], position_[q]));
     // 3D triangle (v, p, q) in a frame of its plane: columns (p − v, q − v) as 2D vectors.
     const Eigen::Matrix2d E = planarEdges(position_[v], position_[p], position_[q]);
@@ -44,8 +45,8 @@ void KernelSearch::setVertex(int v, bool placed) {
   floor_ = margin_;
   if (placed && margin_ > 0) {
     const Vec3& x = sphere_[v];
-    for (const auto& [p, q] : corners_) {
-      floor_ = std::min(floor_, shapeMargin(x, sphere_[p], sphere_[q]));
+    for (const Corner& c : corners_) {
+      floor_ = std::min(floor_, shapeMargin(x, sphere_[c.p], sphere_[c.q]));
     }
     floor_ = std::max(floor_, 0.0);
   }
@@ -53,17 +54,25 @@ void KernelSearch::setVertex(int v, bool placed) {
 
 double KernelSearch::distortion(const Vec3& x) {
   const int n = static_cast<int>(corners_.size());
+  // Each term as spherical_geometry.h computes it (longestChordSquared, sphericalArea,
+  // aspectRatio), from the corner's cached parts and in the same order: the same values.
   for (int i = 0; i < n; ++i) {
-    const Vec3& p = sphere_[corners_[i][0]];
-    const Vec3& q = sphere_[corners_[i][1]];
-    if (orientSphere(x, p, q) <= 0) return std::numeric_limits<double>::infinity();
+    const Corner& corner = corners_[i];
+    const Vec3& p = sphere_[corner.p];
+    const Vec3& q = sphere_[corner.q];
+    if (corner.edge.orient(x) <= 0) return std::numeric_limits<double>::infinity();
+    const double det = x.dot(corner.edge.cross());
+    const double xp2 = (x - p).squaredNorm(), xq2 = (x - q).squaredNorm();
     if (floor_ > 0) {  // keep triangles away from degenerate: det >= margin · (longest chord)²
-      const double l2 = longestChordSquared(x, p, q);
-      if (x.dot(p.cross(q)) < floor_ * l2) return std::numeric_limits<double>::infinity();
+      const double l2 = std::max({xp2, xq2, corner.pqChord2});
+      if (det < floor_ * l2) return std::numeric_limits<double>::infinity();
     }
-    areaS_[i] = std::max(sphericalArea(x, p, q), 1e-300);
+    const double den = 1 + x.dot(p) + corner.pDotQ + q.dot(x);
+    areaS_[i] = std::max(2 * std::atan2(std::abs(det), den), 1e-300);
     if (options_.shape == KernelSearchOptions::Shape::SphereAspect) {
-      aspect_[i] = std::min(aspectRatio(x, p, q), 1e12);
+      const double a = std::sqrt(corner.pqChord2), b = std::sqrt(xq2), c = std::sqrt(xp2);
+      const double heron = (b + c - a) * (c + a - b) * (a + b - c);
+      aspect_[i] = heron > 0 ? std::min(a * b * c / heron, 1e12) : 1e12;
     } else {
       // The chord triangle (x, p, q) in a frame of its plane, mapped from the 3D one.
       const Eigen::Matrix2d J = planarEdges(x, p, q) * inverseEdges_[i];

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "common/math.h"
+#include "mesh/predicates.h"
 #include "sphere/progressive_mesh.h"
 
 namespace sm {
@@ -65,8 +66,16 @@ class KernelSearch {
   const std::vector<Vec3>& position_;
   std::vector<Vec3>& sphere_;
   KernelSearchOptions options_;
+  /// One triangle (v, p, q) around the vertex, with what does not depend on where v goes: the
+  /// queries for one vertex (hundreds of them) then cost one cross product fewer per triangle.
+  struct Corner {
+    int p = -1, q = -1;
+    OrientSphereEdge edge;  // (p, q): the orientation of (x, p, q), and p × q
+    double pDotQ = 0;       // p · q, in the spherical area's denominator
+    double pqChord2 = 0;    // |p − q|²
+  };
   int vertex_ = -1;
-  std::vector<std::array<int, 2>> corners_;  // (p, q) of each triangle (v, p, q)
+  std::vector<Corner> corners_;
   std::vector<double> area3d_, areaS_, aspect_;
   std::vector<Eigen::Matrix2d> inverseEdges_;  // per triangle: inverse of its 3D edge matrix in a local frame
   double areaFloor3d_ = 0;
