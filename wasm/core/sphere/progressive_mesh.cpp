@@ -13,7 +13,8 @@ ProgressiveMesh::ProgressiveMesh(int vertexCount, std::vector<std::array<int, 3>
       alive_(vertexCount, 0),
       start_(vertexCount, 0),
       count_(vertexCount, 0),
-      capacity_(vertexCount, 0) {
+      capacity_(vertexCount, 0),
+      linkMark_(vertexCount, 0) {
   for (const auto& t : triangles_)
     for (int v : t) {
       SM_ASSERT(v >= 0 && v < vertexCount, "triangle corner out of range");
@@ -86,16 +87,17 @@ bool ProgressiveMesh::isCollapseOk(int from, int to) const {
   }
   if (edgeTriangles != 2 || opposite[0] == opposite[1]) return false;
   // Link condition: the common neighbours of from and to are exactly the two opposite vertices.
-  auto& mark = scratch_;
-  mark.clear();
+  if (++linkStamp_ == 0) {  // wrapped: old marks could match again
+    std::fill(linkMark_.begin(), linkMark_.end(), 0u);
+    linkStamp_ = 1;
+  }
   for (const int* t = vertexTrianglesBegin(to); t != vertexTrianglesEnd(to); ++t)
     for (int c : triangles_[*t])
-      if (c != to) mark.push_back(c);
-  std::sort(mark.begin(), mark.end());
+      if (c != to) linkMark_[c] = linkStamp_;
   for (const int* t = vertexTrianglesBegin(from); t != vertexTrianglesEnd(from); ++t)
     for (int c : triangles_[*t]) {
       if (c == from || c == to || c == opposite[0] || c == opposite[1]) continue;
-      if (std::binary_search(mark.begin(), mark.end(), c)) return false;
+      if (linkMark_[c] == linkStamp_) return false;
     }
   return true;
 }

@@ -99,6 +99,9 @@ class ProgressiveMesh {
   int historyTop_ = 0;  // collapses not yet undone: history_[0, historyTop_)
   int activeVertices_ = 0, activeTriangles_ = 0;
   mutable std::vector<int> scratch_;
+  // isCollapseOk's marks: neighbours of `to` carry the current stamp (no sort, no clearing).
+  mutable std::vector<unsigned> linkMark_;
+  mutable unsigned linkStamp_ = 0;
 };
 
 }  // namespace sm
