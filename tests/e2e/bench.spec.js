@@ -28,7 +28,14 @@ test('the bench page runs param and param-1 on the biped in the core worker', as
   const lines = (await page.locator('#bench-rows').textContent()).trim().split('\n');
   expect(lines[0]).toMatch(/^input\s+stage\s+triangles\s+seconds\s+triangles\/s$/);
   expect(lines[1]).toMatch(/^builtin:biped\s+param\s+\d+\s+\d+\.\d{4}\s+\d+\s+area within 2: /);
-  expect(lines[2]).toMatch(/^builtin:biped\s+param-1\s+\d+\s+\d+\.\d{4}\s+\d+\s+area within 2: /);
+  expect(lines[3]).toMatch(/^builtin:biped\s+param-1\s+\d+\s+\d+\.\d{4}\s+\d+\s+area within 2: /);
+  // Under each run, where its seconds went (the worker's phase_seconds), as shares.
+  for (const [line, row] of [[lines[2], bench.rows[0]], [lines[4], bench.rows[1]]]) {
+    expect(line).toMatch(/^\s+decimate \d+%, project \d+%, insert \d+%, pair relax \d+%, amse \d+%, relax \d+%, untwist \d+%, check \d+%$/);
+    const shares = [...line.matchAll(/(\d+)%/g)].map((m) => Number(m[1]));
+    expect(shares.reduce((a, b) => a + b, 0), `${row.stage}: the phases fit in its seconds`).toBeLessThanOrEqual(100 + shares.length);
+    expect(row.phases.relax, `${row.stage}: relaxation ran`).toBeGreaterThan(0);
+  }
   await expect(page.locator('#bench-status')).toHaveAttribute('data-state', 'done');
 });
 

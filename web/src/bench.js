@@ -73,6 +73,7 @@ async function benchMode(client, input, triangles, { stage, run }) {
     areaWithin2: best.area_within_2,
     fallbacks: best.fallback_insertions,
     roundTrip,
+    phases: best.phase_seconds,
   };
 }
 
