@@ -265,24 +265,9 @@ int orient2dExact(const Vec2& a, const Vec2& b, const Vec2& c) {
 // ---------------------------------------------------------------------------------------------
 // Filtered predicates (bounds derived above).
 
-int orientSphere(const Vec3& a, const Vec3& b, const Vec3& c) {
-  const double m0a = b.y() * c.z(), m0b = b.z() * c.y();
-  const double m1a = b.z() * c.x(), m1b = b.x() * c.z();
-  const double m2a = b.x() * c.y(), m2b = b.y() * c.x();
-  const double det = a.x() * (m0a - m0b) + a.y() * (m1a - m1b) + a.z() * (m2a - m2b);
-  const double perm = std::abs(a.x()) * (std::abs(m0a) + std::abs(m0b)) +
-                      std::abs(a.y()) * (std::abs(m1a) + std::abs(m1b)) +
-                      std::abs(a.z()) * (std::abs(m2a) + std::abs(m2b));
-  const double bound = kBoundSphere * perm;
-  if (det > bound) return 1;
-  if (-det > bound) return -1;
-  if (perm == 0) return 0;
-  ++tExactCount;
-  return orientSphereExact(a, b, c);
-}
-
+// orientSphere is OrientSphereEdge for one query: one filter, the same computed terms either way.
 OrientSphereEdge::OrientSphereEdge(const Vec3& b, const Vec3& c) : b_(b), c_(c) {
-  // orientSphere's minors m0 = m0a - m0b, …, and the permanent's |m0a| + |m0b|, …
+  // The minors m0 = m0a - m0b, … (b × c), and the permanent's |m0a| + |m0b|, …
   const double m0a = b.y() * c.z(), m0b = b.z() * c.y();
   const double m1a = b.z() * c.x(), m1b = b.x() * c.z();
   const double m2a = b.x() * c.y(), m2b = b.y() * c.x();
@@ -296,8 +281,12 @@ int OrientSphereEdge::orient(const Vec3& a) const {
   const double bound = kBoundSphere * perm;
   if (det > bound) return 1;
   if (-det > bound) return -1;
-  return orientSphere(a, b_, c_);
+  if (perm == 0) return 0;
+  ++tExactCount;
+  return orientSphereExact(a, b_, c_);
 }
+
+int orientSphere(const Vec3& a, const Vec3& b, const Vec3& c) { return OrientSphereEdge(b, c).orient(a); }
 
 int orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   const double adx = a.x() - d.x(), ady = a.y() - d.y(), adz = a.z() - d.z();

@@ -34,8 +34,8 @@ namespace sm {
 int orientSphere(const Vec3& a, const Vec3& b, const Vec3& c);
 
 /// orientSphere(a, b, c) for many a against one (b, c), as a kernel search asks it: b × c and
-/// the filter's permanent terms are computed once. The same filter on the same computed terms,
-/// so the same answers; undecided cases go to orientSphere itself.
+/// the filter's permanent terms are computed once. orientSphere is this for one query, so the
+/// answers are the same.
 class OrientSphereEdge {
  public:
   OrientSphereEdge() = default;

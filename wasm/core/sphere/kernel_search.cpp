@@ -54,8 +54,8 @@ void KernelSearch::setVertex(int v, bool placed) {
 
 double KernelSearch::distortion(const Vec3& x) {
   const int n = static_cast<int>(corners_.size());
-  // Each term as spherical_geometry.h computes it (longestChordSquared, sphericalArea,
-  // aspectRatio), from the corner's cached parts and in the same order: the same values.
+  // Each term from the corner's cached parts, combined as spherical_geometry.h combines them
+  // (longestChordSquared, sphericalArea, aspectRatio): the same values.
   for (int i = 0; i < n; ++i) {
     const Corner& corner = corners_[i];
     const Vec3& p = sphere_[corner.p];
@@ -68,11 +68,9 @@ double KernelSearch::distortion(const Vec3& x) {
       if (det < floor_ * l2) return std::numeric_limits<double>::infinity();
     }
     const double den = 1 + x.dot(p) + corner.pDotQ + q.dot(x);
-    areaS_[i] = std::max(2 * std::atan2(std::abs(det), den), 1e-300);
+    areaS_[i] = std::max(sphericalAreaOf(det, den), 1e-300);
     if (options_.shape == KernelSearchOptions::Shape::SphereAspect) {
-      const double a = std::sqrt(corner.pqChord2), b = std::sqrt(xq2), c = std::sqrt(xp2);
-      const double heron = (b + c - a) * (c + a - b) * (a + b - c);
-      aspect_[i] = heron > 0 ? std::min(a * b * c / heron, 1e12) : 1e12;
+      aspect_[i] = std::min(aspectRatioOfSides(std::sqrt(corner.pqChord2), std::sqrt(xq2), std::sqrt(xp2)), 1e12);
     } else {
       // The chord triangle (x, p, q) in a frame of its plane, mapped from the 3D one.
       const Eigen::Matrix2d J = planarEdges(x, p, q) * inverseEdges_[i];

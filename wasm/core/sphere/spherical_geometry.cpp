@@ -16,10 +16,10 @@ Vec3 sphereBarycentric(const Vec3& x, const Vec3& p, const Vec3& q, const Vec3& 
 }
 
 double sphericalArea(const Vec3& a, const Vec3& b, const Vec3& c) {
-  const double det = std::abs(a.dot(b.cross(c)));
-  const double den = 1 + a.dot(b) + b.dot(c) + c.dot(a);
-  return 2 * std::atan2(det, den);
+  return sphericalAreaOf(a.dot(b.cross(c)), 1 + a.dot(b) + b.dot(c) + c.dot(a));
 }
+
+double sphericalAreaOf(double det, double den) { return 2 * std::atan2(std::abs(det), den); }
 
 double sphericalCornerAngle(const Vec3& at, const Vec3& b, const Vec3& c) {
   // Tangent directions of the two arcs at `at`: the components of b and c orthogonal to it.
@@ -58,7 +58,10 @@ double planarCornerAngle(const Vec3& at, const Vec3& b, const Vec3& c) {
 double aspectRatio(const Vec3& a, const Vec3& b, const Vec3& c) {
   // R = abc / (4 area), r = area / s, so R / (2r) = abc·s / (8 area²), with 16 area² =
   // (a+b+c)(−a+b+c)(a−b+c)(a+b−c) (Heron) — written without the area to stay exact at equality.
-  const double x = (b - c).norm(), y = (c - a).norm(), z = (a - b).norm();
+  return aspectRatioOfSides((b - c).norm(), (c - a).norm(), (a - b).norm());
+}
+
+double aspectRatioOfSides(double x, double y, double z) {
   const double p = (y + z - x) * (z + x - y) * (x + y - z);
   if (!(p > 0)) return std::numeric_limits<double>::infinity();
   return x * y * z / p;

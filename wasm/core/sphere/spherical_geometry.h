@@ -13,6 +13,8 @@ double arcLength(const Vec3& a, const Vec3& b);
 /// Area of the spherical triangle (a, b, c) of unit vectors: its spherical excess, by
 /// tan(E/2) = |a·(b×c)| / (1 + a·b + b·c + c·a) (stable for small triangles). Unsigned, [0, 2π).
 double sphericalArea(const Vec3& a, const Vec3& b, const Vec3& c);
+/// The same from det = a · (b × c) and den = 1 + a·b + b·c + c·a (for callers that have them).
+double sphericalAreaOf(double det, double den);
 
 /// Angle at `at` between the great arcs to b and to c (radians, [0, π]).
 double sphericalCornerAngle(const Vec3& at, const Vec3& b, const Vec3& c);
@@ -38,6 +40,8 @@ double planarCornerAngle(const Vec3& at, const Vec3& b, const Vec3& c);
 /// equilateral triangle, growing without bound as it degenerates (+inf when degenerate). Used
 /// for the 3D triangles of Eq. 5.1 and the chord triangles of spherical triangles in Eq. 5.2.
 double aspectRatio(const Vec3& a, const Vec3& b, const Vec3& c);
+/// The same from the side lengths x = |b − c|, y = |c − a|, z = |a − b| (for callers that have them).
+double aspectRatioOfSides(double x, double y, double z);
 
 /// Gaussian curvature at a vertex as its angle defect 2π − Σ corner angles (radians).
 inline double angleDefect(double cornerAngleSum) { return 2 * 3.14159265358979323846 - cornerAngleSum; }
