@@ -289,8 +289,8 @@ TEST(CommonMesh, BuiltinBipedAndQuadrupedByRootsAndHeadsIsOneClosedMeshExactAtBo
     EXPECT_LE(sm::hausdorffDistance(*side, simple.triangles, mesh->positions, mesh->triangles),
               0.002 * sm::boundingBoxDiagonal(mesh->positions));
   // No collapse adds a triangle that folds in the morph, and the repair and the slides take some
-  // away: fewer fold than when the folds are not looked at (measured: 2 336 against 4 036; 12
-  // repair collapses, then slides and flips 3 941 → 2 336).
+  // away: fewer fold than when the folds are not looked at (measured: 1 615 against 4 036; 12
+  // repair collapses, then slides and flips 3 941 → 1 615).
   auto folding = [&](const sm::CommonMesh& m) { return foldingTriangles(m, al.placement); };
   sm::CommonMesh blind = cm;
   sm::SimplifyOptions noFolds;
@@ -515,18 +515,17 @@ TEST(CommonSimplify, FlatFacesCollapseToTheCornersAndBothSidesStayExact) {
   }
 }
 
-// A vertex of B's side moved along a face of the cube, 1.4 grid cells past its neighbour, folds
-// the triangles around it in the morph (A's side is the cube as it is). Slides along the face undo
-// that: no fold is left, every vertex is still the point of its corners' SurfacePoints, B's side
-// is still the cube (flat there: within 1e-12) and the connectivity is the same.
-TEST(FoldSlide, AVertexPushedPastItsNeighbourOnAFaceSlidesBackAndUnfolds) {
-  const sm::SphereParameterization pa = gridCube(6, 1), pb = gridCube(6, 1);
-  sm::CommonMesh cm = identityCommonMesh(pa, pb);
-  const sm::Vec3 centre(0.5, 0.5, 1), pushed = centre + sm::Vec3(1.4 / 6, 0.1 / 6, 0);
+namespace {
+
+// Moves the vertex at `from` on the cube's face z = 1 (6 × 6 cells) on B's side of `cm` by `by`
+// along that face, so that the triangles around it fold in the morph if that passes a neighbour
+// (A's side is the cube as it is); returns that vertex.
+int pushOnTopOfB(sm::CommonMesh& cm, const sm::SphereParameterization& pb, const sm::Vec3& from, const sm::Vec3& by) {
+  const sm::Vec3 centre = from, pushed = from + by;
   const auto v = static_cast<int>(std::find_if(cm.positionB.begin(), cm.positionB.end(),
                                                [&](const sm::Vec3& x) { return (x - centre).norm() < 1e-9; }) -
                                   cm.positionB.begin());
-  ASSERT_LT(v, int(cm.positionB.size()));
+  EXPECT_LT(v, int(cm.positionB.size()));
   // Where `pushed` lies on B's surface: the face z = 1 triangle that holds it.
   sm::SurfacePoint at;
   for (std::size_t t = 0; t < pb.mesh.triangles.size() && at.triangle < 0; ++t) {
@@ -535,10 +534,23 @@ TEST(FoldSlide, AVertexPushedPastItsNeighbourOnAFaceSlidesBackAndUnfolds) {
     const sm::Vec3 x = w[0] * pb.mesh.positions[i] + w[1] * pb.mesh.positions[j] + w[2] * pb.mesh.positions[k];
     if ((x - pushed).norm() < 1e-12) at = {int(t), w};
   }
-  ASSERT_GE(at.triangle, 0);
+  EXPECT_GE(at.triangle, 0);
   cm.positionB[v] = pushed;
   for (std::size_t c = 0; c < cm.cornerB.size(); ++c)
     if (cm.triangles[c / 3][c % 3] == v) cm.cornerB[c] = at;
+  return v;
+}
+
+}  // namespace
+
+// A vertex of B's side moved along a face of the cube, 1.4 grid cells past its neighbour, folds
+// the triangles around it in the morph (A's side is the cube as it is). Slides along the face undo
+// that: no fold is left, every vertex is still the point of its corners' SurfacePoints, B's side
+// is still the cube (flat there: within 1e-12) and the connectivity is the same.
+TEST(FoldSlide, AVertexPushedPastItsNeighbourOnAFaceSlidesBackAndUnfolds) {
+  const sm::SphereParameterization pa = gridCube(6, 1), pb = gridCube(6, 1);
+  sm::CommonMesh cm = identityCommonMesh(pa, pb);
+  const int v = pushOnTopOfB(cm, pb, {0.5, 0.5, 1}, {1.4 / 6, 0.1 / 6, 0});
   const auto triangles = cm.triangles;
   const int before = foldingTriangles(cm);
   ASSERT_GT(before, 0);
@@ -568,4 +580,50 @@ TEST(FoldSlide, AVertexPushedPastItsNeighbourOnAFaceSlidesBackAndUnfolds) {
     }
     EXPECT_LT(sm::hausdorffDistance(x, cm.triangles, m.positions, m.triangles), 1e-12);
   }
+}
+
+namespace {
+
+// The cube with its face z = 1 cut into six materials by the lines x = ½, y = ½ and x = y through
+// the face's centre (edges of the grid): seams along them, through the centre and its neighbours.
+sm::SphereParameterization gridCubeWithSectorsOnTop(int n) {
+  sm::SphereParameterization p = gridCube(n, 1);
+  for (std::size_t t = 0; t < p.mesh.triangles.size(); ++t) {
+    const auto& [i, j, k] = p.mesh.triangles[t];
+    const sm::Vec3 c = (p.mesh.positions[i] + p.mesh.positions[j] + p.mesh.positions[k]) / 3 - sm::Vec3(0.5, 0.5, 1);
+    if (std::abs(c.z()) < 1e-12) p.mesh.triangleMaterial[t] = 1 + (c.x() > 0) + 2 * (c.y() > 0) + 4 * (c.x() > c.y());
+  }
+  return p;
+}
+
+}  // namespace
+
+// The same push where every vertex about it lies on seams of both sides, and it on A's: only its
+// B point is free (its corners there all lie in the one triangle it was pushed into), so it must
+// slide on B alone — and unfolds as before; nothing else moves on either side.
+TEST(FoldSlide, AVertexOnASeamOfOneSideSlidesOnTheOther) {
+  const sm::SphereParameterization pa = gridCubeWithSectorsOnTop(6), pb = gridCubeWithSectorsOnTop(6);
+  sm::CommonMesh cm = identityCommonMesh(pa, pb);
+  const int v = pushOnTopOfB(cm, pb, {0.5, 0.5, 1}, {1.4 / 6, 0.1 / 6, 0});
+  const std::vector<uint8_t> seam = sm::commonSeamVertices(cm, pa.mesh, pb.mesh);
+  ASSERT_EQ(seam[v], sm::kSeamOfA);
+  const auto cornersA = cm.cornerA;
+  ASSERT_GT(foldingTriangles(cm), 0);
+  const sm::FoldSlideStats st = sm::slideFoldingVertices(cm, pa, pb, sm::Similarity{});
+  EXPECT_EQ(st.foldsAfter, 0);
+  EXPECT_EQ(foldingTriangles(cm), 0);
+  EXPECT_GT(st.slides, 0);
+  EXPECT_LT((cm.positionB[v] - pb.mesh.positions[v]).norm(), 1.0 / 6);  // back towards where it was
+  EXPECT_NEAR(cm.positionB[v].z(), 1, 1e-12);
+  EXPECT_EQ(cm.positionA, pa.mesh.positions);
+  for (std::size_t c = 0; c < cornersA.size(); ++c) {
+    EXPECT_EQ(cm.cornerA[c].triangle, cornersA[c].triangle);
+    EXPECT_EQ(cm.cornerA[c].weights, cornersA[c].weights);
+  }
+  for (std::size_t w = 0; w < cm.positionB.size(); ++w)
+    if (w != std::size_t(v)) EXPECT_EQ(cm.positionB[w], pb.mesh.positions[w]);
+  for (const auto& t : cm.triangles)
+    if (std::find(t.begin(), t.end(), v) != t.end())
+      for (int w : t)
+        if (w != v) EXPECT_EQ(seam[w], sm::kSeamOfA | sm::kSeamOfB);
 }

@@ -263,9 +263,10 @@ std::vector<uint8_t> commonSeamVertices(const CommonMesh& mesh, const Mesh& a, c
   for (std::size_t c = 0; c < 3 * mesh.triangles.size(); ++c) {
     const int v = mesh.triangles[c / 3][c % 3];
     if (first[v] < 0) first[v] = static_cast<int>(c);
-    else if (!sameCornerAttributes(a, mesh.cornerA[c], mesh.cornerA[first[v]]) ||
-             !sameCornerAttributes(b, mesh.cornerB[c], mesh.cornerB[first[v]]))
-      seam[v] = 1;
+    else {
+      if (!sameCornerAttributes(a, mesh.cornerA[c], mesh.cornerA[first[v]])) seam[v] |= kSeamOfA;
+      if (!sameCornerAttributes(b, mesh.cornerB[c], mesh.cornerB[first[v]])) seam[v] |= kSeamOfB;
+    }
   }
   return seam;
 }

@@ -88,8 +88,10 @@ Vec4f cornerColorAt(const Mesh& from, const SurfacePoint& at);
 /// (material, UVs, normal, colour): no seam between them there. Cost: O(1).
 bool sameCornerAttributes(const Mesh& m, const SurfacePoint& x, const SurfacePoint& y);
 
-/// Per vertex of `mesh`: 1 where its corners differ in attributes on either side (a seam of A,
-/// whose parameterization mesh is `a`, or of B's, `b`). Cost: O(F).
+/// Per vertex of `mesh`: where its corners differ in attributes on a side, that side's bit — a seam
+/// of A (whose parameterization mesh is `a`): kSeamOfA; of B (`b`): kSeamOfB; 0 on neither.
+/// Cost: O(F).
+constexpr uint8_t kSeamOfA = 1, kSeamOfB = 2;
 std::vector<uint8_t> commonSeamVertices(const CommonMesh& mesh, const Mesh& a, const Mesh& b);
 
 /// The topology of the common mesh (one closed, manifold, genus-0 piece is expected).

@@ -73,7 +73,7 @@ SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization&
 
   // Seams of either side lock their vertices.
   const std::vector<uint8_t> locked = commonSeamVertices(mesh, pa.mesh, pb.mesh);
-  st.seamVertices = static_cast<int>(std::count(locked.begin(), locked.end(), 1));
+  st.seamVertices = static_cast<int>(std::count_if(locked.begin(), locked.end(), [](uint8_t s) { return s != 0; }));
 
   std::vector<Quadric> q[2] = {std::vector<Quadric>(V, Quadric::Zero()), std::vector<Quadric>(V, Quadric::Zero())};
   std::vector<std::vector<int>> around(V);

@@ -7,7 +7,10 @@
 // its own surface keeps the vertex a point of both characters and changes only what it
 // corresponds to.
 //
-// Per triangle that folds, per vertex (none on a seam of either side), on each side: the
+// Per triangle that folds, per vertex, on each side where the vertex is on no seam of that side
+// (on a seam of one side alone it still slides on the other: a move on one side leaves the other's
+// corners as they are. On cesium_man↔biped most of the folding triangles' corners lie on the
+// biped's seams; letting them slide on cesium_man took the most inverted from 130 to 54): the
 // candidate places are the surface points nearest to the vertex moved in its tangent plane, in
 // `directions` directions at 0.1, 0.2, 0.35, 0.5 and 0.7 of the distance to the nearest opposite
 // edge of its triangles, and of their mean edge. The best one is taken if it beats the vertex's
@@ -46,7 +49,8 @@ struct FoldSlideOptions {
   double maxNormalTurn = 1.0;  // rad, in (0, π)
   double margin = 0.25;        // τ in (0, 1]
   /// >= 1. The default pair (biped↔quadruped by Hips and Head), simplified: 16 left 2 281
-  /// folding in 14 s natively, 8 left 2 296 in 9 s.
+  /// folding in 14 s natively, 8 left 2 296 in 9 s (before a vertex on one side's seam slid on
+  /// the other: now 8 leave 1 542 in 12 s).
   int directions = 8;
   int sweeps = 8;              // >= 0: each visits the vertices of the triangles folding at its start
   /// Throws InputError naming the first option out of range.
