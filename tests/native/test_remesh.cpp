@@ -289,8 +289,8 @@ TEST(CommonMesh, BuiltinBipedAndQuadrupedByRootsAndHeadsIsOneClosedMeshExactAtBo
     EXPECT_LE(sm::hausdorffDistance(*side, simple.triangles, mesh->positions, mesh->triangles),
               0.002 * sm::boundingBoxDiagonal(mesh->positions));
   // No collapse adds a triangle that folds in the morph, and the repair and the slides take some
-  // away: fewer fold than when the folds are not looked at (measured: 1 615 against 4 036; 12
-  // repair collapses, then slides and flips 3 941 → 1 615).
+  // away: fewer fold than when the folds are not looked at (measured: 1 129 against 2 778; 58
+  // repair collapses, then slides and flips 2 629 → 1 129).
   auto folding = [&](const sm::CommonMesh& m) { return foldingTriangles(m, al.placement); };
   sm::CommonMesh blind = cm;
   sm::SimplifyOptions noFolds;
@@ -491,6 +491,22 @@ sm::CommonMesh identityCommonMesh(const sm::SphereParameterization& pa, const sm
   return cm;
 }
 
+// Every vertex of `cm` is, on each side, the point of its corners' SurfacePoints (within 1e-12),
+// and each side is exactly its character's surface (Hausdorff within 1e-12).
+void expectBothSidesExact(const sm::CommonMesh& cm, const sm::SphereParameterization& pa, const sm::SphereParameterization& pb) {
+  for (int side = 0; side < 2; ++side) {
+    const sm::Mesh& m = side == 0 ? pa.mesh : pb.mesh;
+    const auto& corners = side == 0 ? cm.cornerA : cm.cornerB;
+    const auto& x = side == 0 ? cm.positionA : cm.positionB;
+    for (std::size_t c = 0; c < corners.size(); ++c) {
+      const auto& t = m.triangles[corners[c].triangle];
+      const sm::Vec3& w = corners[c].weights;
+      EXPECT_LT((w[0] * m.positions[t[0]] + w[1] * m.positions[t[1]] + w[2] * m.positions[t[2]] - x[cm.triangles[c / 3][c % 3]]).norm(), 1e-12);
+    }
+    EXPECT_LT(sm::hausdorffDistance(x, cm.triangles, m.positions, m.triangles), 1e-12);
+  }
+}
+
 }  // namespace
 
 // The simplification on a common mesh whose sides are two flat-faced cubes (B twice A's size):
@@ -505,14 +521,81 @@ TEST(CommonSimplify, FlatFacesCollapseToTheCornersAndBothSidesStayExact) {
   EXPECT_LE(st.trianglesAfter, 24);  // about two per face
   EXPECT_GE(st.verticesAfter, 8);    // the corners cannot go
   EXPECT_TRUE(sm::commonMeshTopology(cm).isSphere());
-  EXPECT_LT(sm::hausdorffDistance(cm.positionA, cm.triangles, pa.mesh.positions, pa.mesh.triangles), 1e-12);
-  EXPECT_LT(sm::hausdorffDistance(cm.positionB, cm.triangles, pb.mesh.positions, pb.mesh.triangles), 1e-12);
-  for (std::size_t c = 0; c < cm.cornerA.size(); ++c) {
-    const auto& t = pa.mesh.triangles[cm.cornerA[c].triangle];
-    const sm::Vec3& w = cm.cornerA[c].weights;
-    const sm::Vec3 at = w[0] * pa.mesh.positions[t[0]] + w[1] * pa.mesh.positions[t[1]] + w[2] * pa.mesh.positions[t[2]];
-    EXPECT_LT((at - cm.positionA[cm.triangles[c / 3][c % 3]]).norm(), 1e-12);
+  expectBothSidesExact(cm, pa, pb);
+}
+
+namespace {
+
+// The cube with its face z = 1 cut into six materials by the lines x = ½, y = ½ and x = y through
+// the face's centre (edges of the grid, n even): seams along them, through the centre.
+int sectorOnTop(const sm::Vec3& x) {
+  const sm::Vec3 c = x - sm::Vec3(0.5, 0.5, 1);
+  return std::abs(c.z()) < 1e-12 ? 1 + (c.x() > 0) + 2 * (c.y() > 0) + 4 * (c.x() > c.y()) : 0;
+}
+sm::SphereParameterization gridCubeWithSectorsOnTop(int n) {
+  sm::SphereParameterization p = gridCube(n, 1);
+  for (std::size_t t = 0; t < p.mesh.triangles.size(); ++t) {
+    const auto& [i, j, k] = p.mesh.triangles[t];
+    p.mesh.triangleMaterial[t] = sectorOnTop((p.mesh.positions[i] + p.mesh.positions[j] + p.mesh.positions[k]) / 3);
   }
+  return p;
+}
+
+// The common mesh of a coarse side A over a fine side B whose grid refines it (the same cube, B's
+// n a multiple of A's): B's triangles, each corner placed in the A triangle that holds it.
+sm::CommonMesh coarseOverFineCommonMesh(const sm::SphereParameterization& pa, const sm::SphereParameterization& pb) {
+  sm::CommonMesh cm;
+  cm.positionA = cm.positionB = pb.mesh.positions;
+  cm.triangles = pb.mesh.triangles;
+  cm.trianglePair.assign(cm.triangles.size(), 0);
+  for (std::size_t t = 0; t < cm.triangles.size(); ++t) {
+    const auto& tri = cm.triangles[t];
+    const sm::Vec3 centroid = (pb.mesh.positions[tri[0]] + pb.mesh.positions[tri[1]] + pb.mesh.positions[tri[2]]) / 3;
+    int holder = -1;
+    for (std::size_t a = 0; a < pa.mesh.triangles.size() && holder < 0; ++a) {
+      const auto& [i, j, k] = pa.mesh.triangles[a];
+      const sm::Vec3& p = pa.mesh.positions[i];
+      const sm::Vec3 w = sm::planarBarycentric(centroid, p, pa.mesh.positions[j], pa.mesh.positions[k]);
+      const sm::Vec3 back = w[0] * p + w[1] * pa.mesh.positions[j] + w[2] * pa.mesh.positions[k];
+      if (w.minCoeff() > 0 && (back - centroid).norm() < 1e-12) holder = static_cast<int>(a);
+    }
+    EXPECT_GE(holder, 0);
+    const auto& [i, j, k] = pa.mesh.triangles[holder];
+    for (int c = 0; c < 3; ++c) {
+      const sm::Vec3& x = pb.mesh.positions[tri[c]];
+      cm.cornerA.push_back({holder, sm::planarBarycentric(x, pa.mesh.positions[i], pa.mesh.positions[j], pa.mesh.positions[k])});
+      cm.cornerB.push_back({static_cast<int>(t), sm::Vec3::Unit(c)});
+    }
+  }
+  return cm;
+}
+
+}  // namespace
+
+// A's seams (the three lines, and the rim of the face against the material of the others) run along
+// the edges of its coarse grid, which B's fine grid cuts into many common vertices. Those that lie
+// inside one of A's edges go along the seam where it is straight, so the seams stay exactly as they
+// were: no common triangle crosses one (its corners and its middle are of one material); what stays
+// on the lines is the centre, where they meet, and their ends at the face's rim, which are
+// vertices of A. Both sides stay exact.
+TEST(CommonSimplify, SeamVerticesGoAlongStraightSeamsAndTheSeamsStay) {
+  const sm::SphereParameterization pa = gridCubeWithSectorsOnTop(2), pb = gridCube(6, 1);
+  sm::CommonMesh cm = coarseOverFineCommonMesh(pa, pb);
+  const sm::SimplifyStats st = sm::simplifyCommonMesh(cm, pa, pb, sm::Similarity{});
+  EXPECT_EQ(st.seamVertices, 19 + 24 - 6);  // B's grid vertices on the three lines and on the face's rim
+  EXPECT_TRUE(sm::commonMeshTopology(cm).isSphere());
+  for (std::size_t t = 0; t < cm.triangles.size(); ++t) {
+    const auto& [i, j, k] = cm.triangles[t];
+    const int material = sectorOnTop((cm.positionA[i] + cm.positionA[j] + cm.positionA[k]) / 3);
+    for (int c = 0; c < 3; ++c) EXPECT_EQ(pa.mesh.triangleMaterial[cm.cornerA[3 * t + c].triangle], material) << "triangle " << t;
+  }
+  int onSeams = 0;
+  for (const sm::Vec3& x : cm.positionA) {
+    const sm::Vec3 c = x - sm::Vec3(0.5, 0.5, 1);
+    onSeams += std::abs(c.z()) < 1e-12 && (std::abs(c.x()) < 1e-12 || std::abs(c.y()) < 1e-12 || std::abs(c.x() - c.y()) < 1e-12);
+  }
+  EXPECT_EQ(onSeams, 1 + 6);  // the centre, the lines' ends
+  expectBothSidesExact(cm, pa, pb);
 }
 
 namespace {
@@ -569,34 +652,9 @@ TEST(FoldSlide, AVertexPushedPastItsNeighbourOnAFaceSlidesBackAndUnfolds) {
     }
   }
   EXPECT_EQ(cm.triangles, triangles);
-  for (int side = 0; side < 2; ++side) {
-    const sm::Mesh& m = side == 0 ? pa.mesh : pb.mesh;
-    const auto& corners = side == 0 ? cm.cornerA : cm.cornerB;
-    const auto& x = side == 0 ? cm.positionA : cm.positionB;
-    for (std::size_t c = 0; c < corners.size(); ++c) {
-      const auto& t = m.triangles[corners[c].triangle];
-      const sm::Vec3& w = corners[c].weights;
-      EXPECT_LT((w[0] * m.positions[t[0]] + w[1] * m.positions[t[1]] + w[2] * m.positions[t[2]] - x[cm.triangles[c / 3][c % 3]]).norm(), 1e-12);
-    }
-    EXPECT_LT(sm::hausdorffDistance(x, cm.triangles, m.positions, m.triangles), 1e-12);
-  }
+  expectBothSidesExact(cm, pa, pb);
 }
 
-namespace {
-
-// The cube with its face z = 1 cut into six materials by the lines x = ½, y = ½ and x = y through
-// the face's centre (edges of the grid): seams along them, through the centre and its neighbours.
-sm::SphereParameterization gridCubeWithSectorsOnTop(int n) {
-  sm::SphereParameterization p = gridCube(n, 1);
-  for (std::size_t t = 0; t < p.mesh.triangles.size(); ++t) {
-    const auto& [i, j, k] = p.mesh.triangles[t];
-    const sm::Vec3 c = (p.mesh.positions[i] + p.mesh.positions[j] + p.mesh.positions[k]) / 3 - sm::Vec3(0.5, 0.5, 1);
-    if (std::abs(c.z()) < 1e-12) p.mesh.triangleMaterial[t] = 1 + (c.x() > 0) + 2 * (c.y() > 0) + 4 * (c.x() > c.y());
-  }
-  return p;
-}
-
-}  // namespace
 
 // The same push where every vertex about it lies on seams of both sides, and it on A's: only its
 // B point is free (its corners there all lie in the one triangle it was pushed into), so it must

@@ -71,8 +71,11 @@ SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization&
            foldsInMorph(a[t[0]], a[t[1]], a[t[2]], placedB[t[0]], placedB[t[1]], placedB[t[2]]);
   };
 
-  // Seams of either side lock their vertices.
+  // Seams of either side lock their vertices, but along the seam where it is straight (below).
   const std::vector<uint8_t> locked = commonSeamVertices(mesh, pa.mesh, pb.mesh);
+  const uint8_t seamOf[2] = {kSeamOfA, kSeamOfB};
+  std::vector<SurfacePoint>* corners[2] = {&mesh.cornerA, &mesh.cornerB};
+  const Mesh* surfaceOf[2] = {&pa.mesh, &pb.mesh};
   st.seamVertices = static_cast<int>(std::count_if(locked.begin(), locked.end(), [](uint8_t s) { return s != 0; }));
 
   std::vector<Quadric> q[2] = {std::vector<Quadric>(V, Quadric::Zero()), std::vector<Quadric>(V, Quadric::Zero())};
@@ -93,15 +96,57 @@ SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization&
       c = std::max(c, squaredDistances(q[s][u] + q[s][v], (*x[s])[v]) / limit[s]);
     return c;
   };
+  std::vector<int> ringU, ringV, common;
+  // Corner 3t + k of triangle t at its vertex w.
+  auto cornerOf = [&](int t, int w) {
+    const auto& tri = mesh.triangles[t];
+    return 3 * t + static_cast<int>(std::find(tri.begin(), tri.end(), w) - tri.begin());
+  };
+  auto has = [&](int t, int w) { return std::find(mesh.triangles[t].begin(), mesh.triangles[t].end(), w) != mesh.triangles[t].end(); };
+  // Whether u may go into v along its seams: on each side whose seam u is on, the seam comes into
+  // u from v and leaves to one other neighbour w, the corners differing across both edges at both
+  // ends, and u lies on the straight segment v–w and is no vertex of that side's mesh. Then that
+  // segment is where the seam runs: every vertex of the seam's own mesh stays, so u, v and w lie on
+  // one edge of that mesh, and its attributes are linear along it — the collapse keeps the seam
+  // and its attributes exactly.
+  auto alongSeams = [&](int u, int v) {
+    for (int s = 0; s < 2; ++s) {
+      if (!(locked[u] & seamOf[s])) continue;
+      const auto& C = *corners[s];
+      const Mesh& m = *surfaceOf[s];
+      int found = 0, other = -1;
+      bool fromV = false;
+      for (int t : around[u]) {
+        if (removed[t]) continue;
+        const int cu = cornerOf(t, u);
+        if (!(C[cu].weights.maxCoeff() < 1 - 1e-9)) return false;
+        const int w = mesh.triangles[t][(cu % 3 + 1) % 3];
+        int o = -1;  // the triangle across u–w
+        for (int t2 : around[u])
+          if (t2 != t && !removed[t2] && has(t2, w)) o = t2;
+        if (o < 0) return false;
+        const bool sameAtU = sameCornerAttributes(m, C[cu], C[cornerOf(o, u)]);
+        const bool sameAtW = sameCornerAttributes(m, C[cornerOf(t, w)], C[cornerOf(o, w)]);
+        if (sameAtU && sameAtW) continue;
+        if (sameAtU || sameAtW || ++found > 2) return false;
+        if (w == v) fromV = true;
+        else other = w;
+      }
+      if (found != 2 || !fromV) return false;
+      const auto& X = *x[s];
+      const Vec3 d = X[other] - X[v], e = X[u] - X[v];
+      if (!(e.cross(d).norm() <= 1e-9 * d.squaredNorm() && e.dot(d) > 0 && e.dot(d) < d.squaredNorm())) return false;
+    }
+    return true;
+  };
   auto offer = [&](int u, int v) {
-    if (locked[u]) return;
+    if (locked[u] && !alongSeams(u, v)) return;
     const double c = cost(u, v);
     if (c <= 1) heap.push({c, u, v, stamp[u], stamp[v]});
   };
   for (int t = 0; t < T; ++t)
     for (int k = 0; k < 3; ++k) offer(mesh.triangles[t][k], mesh.triangles[t][(k + 1) % 3]);
 
-  std::vector<int> ringU, ringV, common;
   auto ring = [&](int v, std::vector<int>& out) {
     out.clear();
     for (int t : around[v])
@@ -126,7 +171,7 @@ SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization&
   // keepMorphUnfolded, leaves fewer triangles folding in the morph around u than before
   // (`gain`: strictly fewer). Returns whether it did.
   auto collapse = [&](int u, int v, bool gain) {
-    if (locked[u] || stamp[u] < 0 || stamp[v] < 0) return false;
+    if (stamp[u] < 0 || stamp[v] < 0 || (locked[u] && !alongSeams(u, v))) return false;
     ring(u, ringU);
     if (!std::binary_search(ringU.begin(), ringU.end(), v)) return false;
     ring(v, ringV);
@@ -147,25 +192,23 @@ SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization&
       foldsAfter += folds(moved);
     }
     if (foldsAfter > foldsBefore - (gain ? 1 : 0)) return false;
-    // Collapse. u's corners take v's place on both sides, as v is in a triangle they shared.
-    SurfacePoint atA, atB;
+    // Collapse. u's corners take v's place on both sides, as v is in a triangle they shared; on a
+    // side whose seam u is on, the one on their side of the seam (alongSeams: the seam splits u's
+    // triangles in two at u–v, each side's corners alike at u).
+    int gone[2] = {-1, -1};  // the two triangles with edge u–v
+    for (int t : around[u])
+      if (!removed[t] && has(t, v)) gone[gone[0] < 0 ? 0 : 1] = t;
+    if (gone[1] < 0) return false;
+    for (int t : gone) removed[t] = 1;
     for (int t : around[u]) {
       if (removed[t]) continue;
-      const auto& tri = mesh.triangles[t];
-      const auto k = std::find(tri.begin(), tri.end(), v) - tri.begin();
-      if (k < 3) {
-        if (atA.triangle < 0) atA = mesh.cornerA[3 * t + k], atB = mesh.cornerB[3 * t + k];
-        removed[t] = 1;
+      const int c = cornerOf(t, u);
+      for (int s = 0; s < 2; ++s) {
+        auto& C = *corners[s];
+        const bool far = (locked[u] & seamOf[s]) && !sameCornerAttributes(*surfaceOf[s], C[c], C[cornerOf(gone[0], u)]);
+        C[c] = C[cornerOf(gone[far ? 1 : 0], v)];
       }
-    }
-    for (int t : around[u]) {
-      if (removed[t]) continue;
-      for (int k = 0; k < 3; ++k)
-        if (mesh.triangles[t][k] == u) {
-          mesh.triangles[t][k] = v;
-          mesh.cornerA[3 * t + k] = atA;
-          mesh.cornerB[3 * t + k] = atB;
-        }
+      mesh.triangles[t][c % 3] = v;
       around[v].push_back(t);
     }
     around[u].clear();

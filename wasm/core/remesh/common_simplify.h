@@ -10,9 +10,15 @@
 // bounding-box diagonal)². A collapse keeps v where it is on both sides, so every vertex left is
 // still a point of both characters.
 //
-// Kept: every vertex on a seam of either side (its corners differ in material, UVs or normal) —
-// seams stay exactly as they were; the link condition (the mesh stays closed, manifold, genus 0);
-// no triangle turns by more than `maxNormalTurn` or degenerates on either side.
+// Kept: every seam of either side (where a vertex's corners differ in material, UVs or normal),
+// exactly as it was. A vertex on a seam goes only along it, into a neighbour on it, where on each
+// side whose seam it is on the seam runs straight through it between two neighbours and it is no
+// vertex of that side's mesh: it lies inside one of that mesh's edges, whose attributes are linear
+// along it, and the edge's ends stay. Most of the overlay's seam vertices are such, where the other
+// side's edges cut a seam; keeping them all left the mesh two to seven times larger, in slivers
+// along the seams that folded in the morph (cesium_man↔biped, hierarchical: 41 120 triangles and
+// 54 most inverted, against 14 518 and 9). Also kept: the link condition (the mesh stays closed,
+// manifold, genus 0); no triangle turns by more than `maxNormalTurn` or degenerates on either side.
 //
 // Folds (issue 6, item 5): a triangle folds when, somewhere along the bind-pose morph, it turns
 // against the blend of its two ends' normals (morph_metrics.h). Where the overlay is exact, that
@@ -58,7 +64,7 @@ struct SimplifyOptions {
 struct SimplifyStats {
   int trianglesBefore = 0, trianglesAfter = 0;
   int verticesBefore = 0, verticesAfter = 0;
-  int seamVertices = 0;  // kept because they lie on a seam
+  int seamVertices = 0;  // on a seam of either side before (they go only along it)
   int foldsRepaired = 0;  // edges collapsed by the repair sweeps
   FoldSlideStats slid;    // the slides and flips after them (fold_slide.h)
   double seconds = 0;
