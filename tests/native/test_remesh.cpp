@@ -541,6 +541,18 @@ sm::SphereParameterization gridCubeWithSectorsOnTop(int n) {
   return p;
 }
 
+// Where x lies on `m`: the first triangle that holds it (barycentric weights all >= 0, x in its
+// plane), at x's weights there; triangle −1 if none.
+sm::SurfacePoint surfacePointAt(const sm::Mesh& m, const sm::Vec3& x) {
+  for (std::size_t t = 0; t < m.triangles.size(); ++t) {
+    const auto& [i, j, k] = m.triangles[t];
+    const sm::Vec3 w = sm::planarBarycentric(x, m.positions[i], m.positions[j], m.positions[k]);
+    const sm::Vec3 back = w[0] * m.positions[i] + w[1] * m.positions[j] + w[2] * m.positions[k];
+    if (w.minCoeff() >= 0 && (back - x).norm() < 1e-12) return {static_cast<int>(t), w};
+  }
+  return {};
+}
+
 // The common mesh of a coarse side A over a fine side B whose grid refines it (the same cube, B's
 // n a multiple of A's): B's triangles, each corner placed in the A triangle that holds it.
 sm::CommonMesh coarseOverFineCommonMesh(const sm::SphereParameterization& pa, const sm::SphereParameterization& pb) {
@@ -551,14 +563,7 @@ sm::CommonMesh coarseOverFineCommonMesh(const sm::SphereParameterization& pa, co
   for (std::size_t t = 0; t < cm.triangles.size(); ++t) {
     const auto& tri = cm.triangles[t];
     const sm::Vec3 centroid = (pb.mesh.positions[tri[0]] + pb.mesh.positions[tri[1]] + pb.mesh.positions[tri[2]]) / 3;
-    int holder = -1;
-    for (std::size_t a = 0; a < pa.mesh.triangles.size() && holder < 0; ++a) {
-      const auto& [i, j, k] = pa.mesh.triangles[a];
-      const sm::Vec3& p = pa.mesh.positions[i];
-      const sm::Vec3 w = sm::planarBarycentric(centroid, p, pa.mesh.positions[j], pa.mesh.positions[k]);
-      const sm::Vec3 back = w[0] * p + w[1] * pa.mesh.positions[j] + w[2] * pa.mesh.positions[k];
-      if (w.minCoeff() > 0 && (back - centroid).norm() < 1e-12) holder = static_cast<int>(a);
-    }
+    const int holder = surfacePointAt(pa.mesh, centroid).triangle;
     EXPECT_GE(holder, 0);
     const auto& [i, j, k] = pa.mesh.triangles[holder];
     for (int c = 0; c < 3; ++c) {
@@ -604,19 +609,12 @@ namespace {
 // along that face, so that the triangles around it fold in the morph if that passes a neighbour
 // (A's side is the cube as it is); returns that vertex.
 int pushOnTopOfB(sm::CommonMesh& cm, const sm::SphereParameterization& pb, const sm::Vec3& from, const sm::Vec3& by) {
-  const sm::Vec3 centre = from, pushed = from + by;
+  const sm::Vec3 pushed = from + by;
   const auto v = static_cast<int>(std::find_if(cm.positionB.begin(), cm.positionB.end(),
-                                               [&](const sm::Vec3& x) { return (x - centre).norm() < 1e-9; }) -
+                                               [&](const sm::Vec3& x) { return (x - from).norm() < 1e-9; }) -
                                   cm.positionB.begin());
   EXPECT_LT(v, int(cm.positionB.size()));
-  // Where `pushed` lies on B's surface: the face z = 1 triangle that holds it.
-  sm::SurfacePoint at;
-  for (std::size_t t = 0; t < pb.mesh.triangles.size() && at.triangle < 0; ++t) {
-    const auto& [i, j, k] = pb.mesh.triangles[t];
-    const sm::Vec3 w = sm::planarBarycentric(pushed, pb.mesh.positions[i], pb.mesh.positions[j], pb.mesh.positions[k]);
-    const sm::Vec3 x = w[0] * pb.mesh.positions[i] + w[1] * pb.mesh.positions[j] + w[2] * pb.mesh.positions[k];
-    if ((x - pushed).norm() < 1e-12) at = {int(t), w};
-  }
+  const sm::SurfacePoint at = surfacePointAt(pb.mesh, pushed);  // on the face z = 1
   EXPECT_GE(at.triangle, 0);
   cm.positionB[v] = pushed;
   for (std::size_t c = 0; c < cm.cornerB.size(); ++c)

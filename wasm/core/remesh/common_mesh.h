@@ -92,6 +92,8 @@ bool sameCornerAttributes(const Mesh& m, const SurfacePoint& x, const SurfacePoi
 /// of A (whose parameterization mesh is `a`): kSeamOfA; of B (`b`): kSeamOfB; 0 on neither.
 /// Cost: O(F).
 constexpr uint8_t kSeamOfA = 1, kSeamOfB = 2;
+/// The seam bit of side s (0: A, 1: B), for code that loops over the sides.
+constexpr uint8_t seamOfSide(int s) { return s == 0 ? kSeamOfA : kSeamOfB; }
 std::vector<uint8_t> commonSeamVertices(const CommonMesh& mesh, const Mesh& a, const Mesh& b);
 
 /// The topology of the common mesh (one closed, manifold, genus-0 piece is expected).

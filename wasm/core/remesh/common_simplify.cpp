@@ -73,7 +73,6 @@ SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization&
 
   // Seams of either side lock their vertices, but along the seam where it is straight (below).
   const std::vector<uint8_t> locked = commonSeamVertices(mesh, pa.mesh, pb.mesh);
-  const uint8_t seamOf[2] = {kSeamOfA, kSeamOfB};
   std::vector<SurfacePoint>* corners[2] = {&mesh.cornerA, &mesh.cornerB};
   const Mesh* surfaceOf[2] = {&pa.mesh, &pb.mesh};
   st.seamVertices = static_cast<int>(std::count_if(locked.begin(), locked.end(), [](uint8_t s) { return s != 0; }));
@@ -111,7 +110,7 @@ SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization&
   // and its attributes exactly.
   auto alongSeams = [&](int u, int v) {
     for (int s = 0; s < 2; ++s) {
-      if (!(locked[u] & seamOf[s])) continue;
+      if (!(locked[u] & seamOfSide(s))) continue;
       const auto& C = *corners[s];
       const Mesh& m = *surfaceOf[s];
       int found = 0, other = -1;
@@ -183,7 +182,7 @@ SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization&
       if (removed[t]) continue;
       const auto& tri = mesh.triangles[t];
       foldsBefore += folds(tri);
-      if (std::find(tri.begin(), tri.end(), v) != tri.end()) continue;
+      if (has(t, v)) continue;
       std::array<int, 3> moved = tri;
       for (int& a : moved)
         if (a == u) a = v;
@@ -205,7 +204,7 @@ SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization&
       const int c = cornerOf(t, u);
       for (int s = 0; s < 2; ++s) {
         auto& C = *corners[s];
-        const bool far = (locked[u] & seamOf[s]) && !sameCornerAttributes(*surfaceOf[s], C[c], C[cornerOf(gone[0], u)]);
+        const bool far = (locked[u] & seamOfSide(s)) && !sameCornerAttributes(*surfaceOf[s], C[c], C[cornerOf(gone[0], u)]);
         C[c] = C[cornerOf(gone[far ? 1 : 0], v)];
       }
       mesh.triangles[t][c % 3] = v;

@@ -122,7 +122,6 @@ FoldSlideStats slideFoldingVertices(CommonMesh& mesh, const SphereParameterizati
   const double tiny[2] = {1e-14 * diag[0] * diag[0], 1e-14 * diag[1] * diag[1]};
   const double cosTurn = std::cos(options.maxNormalTurn), tau = options.margin;
   const std::vector<uint8_t> seam = commonSeamVertices(mesh, pa.mesh, pb.mesh);
-  const uint8_t seamOf[2] = {kSeamOfA, kSeamOfB};
   std::vector<Vec3> placedB;
   placedB.reserve(V);
   for (const Vec3& p : mesh.positionB) placedB.push_back(placement.apply(p));
@@ -228,7 +227,7 @@ FoldSlideStats slideFoldingVertices(CommonMesh& mesh, const SphereParameterizati
     int bestSide = -1;
     SurfacePoint bestAt;
     for (int s = 0; s < 2; ++s) {
-      if (seam[v] & seamOf[s]) continue;  // its corners there stay where they are
+      if (seam[v] & seamOfSide(s)) continue;  // its corners there stay where they are
       std::vector<Vec3>& X = *x[s];
       const Vec3 p = X[v];
       Vec3 n = Vec3::Zero();

@@ -50,7 +50,7 @@ struct FoldSlideOptions {
   double margin = 0.25;        // τ in (0, 1]
   /// >= 1. The default pair (biped↔quadruped by Hips and Head), simplified: 16 left 2 281
   /// folding in 14 s natively, 8 left 2 296 in 9 s (before a vertex on one side's seam slid on
-  /// the other: now 8 leave 1 542 in 12 s).
+  /// the other and seam vertices went along straight seams: now 8 leave 1 148 in 9.7 s).
   int directions = 8;
   int sweeps = 8;              // >= 0: each visits the vertices of the triangles folding at its start
   /// Throws InputError naming the first option out of range.
