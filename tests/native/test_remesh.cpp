@@ -431,6 +431,33 @@ TEST(MorphMetrics, FoldMarginIsTheLeastNormalRatioAlongTheMorph) {
   EXPECT_NEAR(sm::morphFoldMargin(a0, a1, a2, 2 * a0, 2 * a1, 2 * a2), 8.0 / 9.0, 1e-9);
 }
 
+// The margin found is the least ratio along the whole morph: on random pairs of triangles, never
+// above the least over 20 000 steps of u, and below it by no more than the steps can miss
+// (measured: 4e-9 at most).
+TEST(MorphMetrics, FoldMarginIsTheLeastRatioOverDenseStepsOnRandomTriangles) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> coordinate(-1, 1);
+  auto point = [&] { return sm::Vec3(coordinate(rng), coordinate(rng), coordinate(rng)); };
+  int folding = 0;
+  for (int n = 0; n < 300; ++n) {
+    const sm::Vec3 a[3] = {point(), point(), point()}, b[3] = {point(), point(), point()};
+    const sm::Vec3 na = (a[1] - a[0]).cross(a[2] - a[0]), nb = (b[1] - b[0]).cross(b[2] - b[0]);
+    double least = 1;
+    for (int step = 1; step < 20000; ++step) {
+      const double u = step / 20000.0;
+      sm::Vec3 x[3];
+      for (int k = 0; k < 3; ++k) x[k] = u * a[k] + (1 - u) * b[k];
+      const sm::Vec3 blend = nb.normalized() + (na.normalized() - nb.normalized()) * u;
+      least = std::min(least, (x[1] - x[0]).cross(x[2] - x[0]).dot(blend) / ((1 - u) * nb.norm() + u * na.norm()));
+    }
+    const double margin = sm::morphFoldMargin(a[0], a[1], a[2], b[0], b[1], b[2]);
+    EXPECT_LE(margin, least + 1e-12) << n;
+    EXPECT_GE(margin, least - 1e-7) << n;  // the steps miss the least by up to ratio''·step²/8
+    folding += margin < 0;
+  }
+  EXPECT_GT(folding, 30);  // random pairs fold often: the roots below 0 are tested too
+}
+
 // With a floor, the margin is the same below it, and the floor where the ratio provably stays
 // above: a triangle against itself (ratio 1 throughout) at once, B = 2·A (8/9) at or above it.
 TEST(MorphMetrics, FoldMarginWithAFloorIsExactBelowIt) {

@@ -78,9 +78,10 @@ double foldMargin(const NormalCubic& cubic) {
   auto ratio = [&](double u) { return (f[0] + u * (f[1] + u * (f[2] + u * f[3]))) / (lb + d * u); };
   // The ratio's derivative has the sign of h = f'·blend − f·d, a cubic: the ratio's minima in
   // (0, 1) are where h goes from − to +. Between the roots of h' (and 0, 1), h is monotone, so
-  // each such crossing is found by bisection, to 1e-6 in u.
+  // each such crossing is found by Newton's steps kept inside a bisection's bracket, to 1e-6 in u.
   const double h[4] = {f[1] * lb - d * f[0], 2 * f[2] * lb, 3 * f[3] * lb + f[2] * d, 2 * f[3] * d};
   auto hAt = [&](double u) { return h[0] + u * (h[1] + u * (h[2] + u * h[3])); };
+  auto slopeAt = [&](double u) { return h[1] + u * (2 * h[2] + u * 3 * h[3]); };
   double cut[4] = {0, 0, 0, 1};
   int n = 1 + quadraticRoots(3 * h[3], 2 * h[2], h[1], cut + 1);  // the roots of h'
   for (int i = 1; i < n; ++i) cut[i] = std::clamp(cut[i], 0.0, 1.0);
@@ -90,11 +91,18 @@ double foldMargin(const NormalCubic& cubic) {
   for (int i = 0; i + 1 < n; ++i) {
     double lo = cut[i], hi = cut[i + 1];
     if (!(hAt(lo) < 0 && hAt(hi) > 0)) continue;
-    for (int step = 0; step < 20 && hi - lo > 1e-6; ++step) {
-      const double mid = 0.5 * (lo + hi);
-      (hAt(mid) < 0 ? lo : hi) = mid;
+    double u = 0.5 * (lo + hi);
+    for (int step = 0; step < 40 && hi - lo > 1e-6; ++step) {
+      const double value = hAt(u), slope = slopeAt(u);
+      if (value == 0) break;
+      (value < 0 ? lo : hi) = u;
+      const double newton = slope > 0 ? u - value / slope : NAN;
+      const double next = newton > lo && newton < hi ? newton : 0.5 * (lo + hi);
+      const bool converged = std::abs(next - u) <= 1e-7;
+      u = next;
+      if (converged) break;
     }
-    best = std::min(best, ratio(0.5 * (lo + hi)));
+    best = std::min(best, ratio(u));
   }
   return best;
 }
