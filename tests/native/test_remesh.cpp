@@ -289,8 +289,8 @@ TEST(CommonMesh, BuiltinBipedAndQuadrupedByRootsAndHeadsIsOneClosedMeshExactAtBo
     EXPECT_LE(sm::hausdorffDistance(*side, simple.triangles, mesh->positions, mesh->triangles),
               0.002 * sm::boundingBoxDiagonal(mesh->positions));
   // No collapse adds a triangle that folds in the morph, and the repair and the slides take some
-  // away: fewer fold than when the folds are not looked at (measured: 1 129 against 2 778; 58
-  // repair collapses, then slides and flips 2 629 → 1 129).
+  // away: fewer fold than when the folds are not looked at (measured: 1 080 against 2 778; 59
+  // repair collapses, then in 3 rounds slides and flips 2 629 → 1 080).
   auto folding = [&](const sm::CommonMesh& m) { return foldingTriangles(m, al.placement); };
   sm::CommonMesh blind = cm;
   sm::SimplifyOptions noFolds;
@@ -300,12 +300,20 @@ TEST(CommonMesh, BuiltinBipedAndQuadrupedByRootsAndHeadsIsOneClosedMeshExactAtBo
   EXPECT_EQ(blindStats.slid.slides + blindStats.slid.flips, 0);
   const int foldsSeen = folding(simple), foldsBlind = folding(blind);
   std::printf("default pair simplified: %d triangles fold in the morph (%d repairs, then %d → %d by %d slides and %d "
-              "flips), %d when blind to them\n",
-              foldsSeen, st.foldsRepaired, st.slid.foldsBefore, st.slid.foldsAfter, st.slid.slides, st.slid.flips, foldsBlind);
+              "flips in %d rounds), %d when blind to them\n",
+              foldsSeen, st.foldsRepaired, st.slid.foldsBefore, st.slid.foldsAfter, st.slid.slides, st.slid.flips, st.rounds,
+              foldsBlind);
   EXPECT_GT(st.foldsRepaired, 0);
-  // The slides along the surfaces (fold_slide.h) take folds away that no collapse or flip did.
+  // The slides along the surfaces (fold_slide.h) take folds away that no collapse or flip did,
+  // and the rounds after the first take away more: each but the last at least minRoundGain of them.
   EXPECT_EQ(st.slid.foldsAfter, foldsSeen);
   EXPECT_LT(st.slid.foldsAfter, st.slid.foldsBefore);
+  ASSERT_EQ(int(st.roundFolds.size()), st.rounds);
+  ASSERT_GE(st.rounds, 2);
+  EXPECT_EQ(st.roundFolds.back(), foldsSeen);
+  for (int r = 1; r + 1 < st.rounds; ++r)
+    EXPECT_GE(st.roundFolds[r - 1] - st.roundFolds[r], sm::SimplifyOptions{}.minRoundGain * st.roundFolds[r - 1]);
+  EXPECT_LT(st.roundFolds.back(), st.roundFolds.front());
   EXPECT_LT(foldsSeen, 0.95 * foldsBlind);
   EXPECT_LT(foldsSeen, folding(cm));
 }
@@ -535,6 +543,30 @@ void expectBothSidesExact(const sm::CommonMesh& cm, const sm::SphereParameteriza
 }
 
 }  // namespace
+
+// Options out of range are refused with an error naming the option, before any work.
+TEST(CommonSimplify, OptionsOutOfRangeNameTheOption) {
+  const std::pair<const char*, void (*)(sm::SimplifyOptions&)> cases[] = {
+      {"maxError", [](sm::SimplifyOptions& o) { o.maxError = 0; }},
+      {"maxNormalTurn", [](sm::SimplifyOptions& o) { o.maxNormalTurn = 4; }},
+      {"repairSweeps", [](sm::SimplifyOptions& o) { o.repairSweeps = -1; }},
+      {"slideSweeps", [](sm::SimplifyOptions& o) { o.slideSweeps = -1; }},
+      {"slideMaxError", [](sm::SimplifyOptions& o) { o.slideMaxError = 2 * o.maxError; }},
+      {"rounds", [](sm::SimplifyOptions& o) { o.rounds = 0; }},
+      {"minRoundGain", [](sm::SimplifyOptions& o) { o.minRoundGain = 0; }},
+  };
+  EXPECT_NO_THROW(sm::SimplifyOptions{}.validate());
+  for (const auto& [name, spoil] : cases) {
+    sm::SimplifyOptions options;
+    spoil(options);
+    try {
+      options.validate();
+      ADD_FAILURE() << name << " out of range was accepted";
+    } catch (const sm::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+    }
+  }
+}
 
 // The simplification on a common mesh whose sides are two flat-faced cubes (B twice A's size):
 // every vertex inside a face or on an edge goes, the corners stay, the mesh stays one closed

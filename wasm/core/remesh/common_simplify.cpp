@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <queue>
 
 #include "common/error.h"
@@ -17,6 +18,8 @@ void SimplifyOptions::validate() const {
   if (repairSweeps < 0) throw InputError("simplify repairSweeps must be >= 0");
   if (slideSweeps < 0) throw InputError("simplify slideSweeps must be >= 0");
   if (!(slideMaxError > 0 && slideMaxError <= maxError)) throw InputError("simplify slideMaxError must be in (0, maxError]");
+  if (rounds < 1) throw InputError("simplify rounds must be >= 1");
+  if (!(minRoundGain > 0 && minRoundGain < 1)) throw InputError("simplify minRoundGain must be in (0, 1)");
 }
 
 namespace {
@@ -45,19 +48,16 @@ struct Candidate {
   bool operator<(const Candidate& o) const { return cost > o.cost; }  // the cheapest on top
 };
 
-}  // namespace
-
-SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization& pa, const SphereParameterization& pb,
-                                 const Similarity& placement, const SimplifyOptions& options,
-                                 const std::function<void(double)>& progress) {
-  options.validate();
-  const Stopwatch watch;
+// One pass of collapses (cheapest first) and repair sweeps over `mesh`, then its compaction.
+// Carried to the compacted mesh's vertices: `q`, per side, per vertex, the quadric of the planes
+// merged into it, and `settled`, the slides' flags (FoldSlider::slide), cleared where a collapse
+// changed a vertex's triangles. `diag`: the sides' bounding-box diagonals. With `exact`, every
+// collapse also keeps both sides within slideMaxError (FoldSlider::keepsWithin).
+void collapsePass(CommonMesh& mesh, const SphereParameterization& pa, const SphereParameterization& pb,
+                  const Similarity& placement, const SimplifyOptions& options, const double diag[2],
+                  std::vector<Quadric> (&q)[2], std::vector<uint8_t>& settled, FoldSlider* exact, SimplifyStats& st) {
   const int V = static_cast<int>(mesh.positionA.size()), T = static_cast<int>(mesh.triangles.size());
-  SimplifyStats st;
-  st.trianglesBefore = T;
-  st.verticesBefore = V;
   const std::vector<Vec3>* x[2] = {&mesh.positionA, &mesh.positionB};
-  const double diag[2] = {boundingBoxDiagonal(mesh.positionA), boundingBoxDiagonal(mesh.positionB)};
   const double limit[2] = {std::pow(options.maxError * diag[0], 2), std::pow(options.maxError * diag[1], 2)};
   const double tiny[2] = {1e-14 * diag[0] * diag[0], 1e-14 * diag[1] * diag[1]};
   const double cosTurn = std::cos(options.maxNormalTurn);
@@ -75,16 +75,9 @@ SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization&
   const std::vector<uint8_t> locked = commonSeamVertices(mesh, pa.mesh, pb.mesh);
   std::vector<SurfacePoint>* corners[2] = {&mesh.cornerA, &mesh.cornerB};
   const Mesh* surfaceOf[2] = {&pa.mesh, &pb.mesh};
-  st.seamVertices = static_cast<int>(std::count_if(locked.begin(), locked.end(), [](uint8_t s) { return s != 0; }));
-
-  std::vector<Quadric> q[2] = {std::vector<Quadric>(V, Quadric::Zero()), std::vector<Quadric>(V, Quadric::Zero())};
   std::vector<std::vector<int>> around(V);
-  for (int t = 0; t < T; ++t) {
-    const auto& [i, j, k] = mesh.triangles[t];
-    for (int s = 0; s < 2; ++s)
-      for (int v : {i, j, k}) addPlane(q[s][v], (*x[s])[i], (*x[s])[j], (*x[s])[k]);
-    for (int v : {i, j, k}) around[v].push_back(t);
-  }
+  for (int t = 0; t < T; ++t)
+    for (int v : mesh.triangles[t]) around[v].push_back(t);
 
   std::vector<uint8_t> removed(T, 0);
   std::vector<int> stamp(V, 0);
@@ -95,7 +88,9 @@ SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization&
       c = std::max(c, squaredDistances(q[s][u] + q[s][v], (*x[s])[v]) / limit[s]);
     return c;
   };
-  std::vector<int> ringU, ringV, common;
+  std::vector<int> ringU, ringV, common, aboutU;
+  std::vector<std::array<int, 3>> before, after, others;
+  const double bound[2] = {options.slideMaxError * diag[0], options.slideMaxError * diag[1]};
   // Corner 3t + k of triangle t at its vertex w.
   auto cornerOf = [&](int t, int w) {
     const auto& tri = mesh.triangles[t];
@@ -178,10 +173,12 @@ SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization&
     std::set_intersection(ringU.begin(), ringU.end(), ringV.begin(), ringV.end(), std::back_inserter(common));
     if (common.size() != 2) return false;  // the link condition
     int foldsBefore = 0, foldsAfter = 0;
+    before.clear(), after.clear();
     for (int t : around[u]) {
       if (removed[t]) continue;
       const auto& tri = mesh.triangles[t];
       foldsBefore += folds(tri);
+      before.push_back(tri);
       if (has(t, v)) continue;
       std::array<int, 3> moved = tri;
       for (int& a : moved)
@@ -189,8 +186,21 @@ SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization&
       for (int s = 0; s < 2; ++s)
         if (!keeps(s, tri, moved)) return false;
       foldsAfter += folds(moved);
+      after.push_back(moved);
     }
     if (foldsAfter > foldsBefore - (gain ? 1 : 0)) return false;
+    if (exact) {
+      aboutU.clear();
+      for (int w : ringU)
+        for (int t : around[w])
+          if (!removed[t] && !has(t, u)) aboutU.push_back(t);
+      std::sort(aboutU.begin(), aboutU.end());
+      aboutU.erase(std::unique(aboutU.begin(), aboutU.end()), aboutU.end());
+      others.clear();
+      for (int t : aboutU) others.push_back(mesh.triangles[t]);
+      for (int s = 0; s < 2; ++s)
+        if (!exact->keepsWithin(s, *x[s], before, after, others, bound[s])) return false;
+    }
     // Collapse. u's corners take v's place on both sides, as v is in a triangle they shared; on a
     // side whose seam u is on, the one on their side of the seam (alongSeams: the seam splits u's
     // triangles in two at u–v, each side's corners alike at u).
@@ -212,6 +222,8 @@ SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization&
     }
     around[u].clear();
     for (int s = 0; s < 2; ++s) q[s][v] += q[s][u];
+    settled[v] = 0;
+    for (int w : ringU) settled[w] = 0;
     stamp[u] = -1;
     ++stamp[v];
     std::erase_if(around[v], [&](int t) { return removed[t] != 0; });
@@ -246,6 +258,8 @@ SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization&
 
   // Compact.
   std::vector<int> index(V, -1);
+  std::vector<Quadric> kept[2];
+  std::vector<uint8_t> keptSettled;
   CommonMesh out;
   out.crossings = mesh.crossings;
   out.flips = mesh.flips;
@@ -259,6 +273,8 @@ SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization&
         i = static_cast<int>(out.positionA.size());
         out.positionA.push_back(mesh.positionA[mesh.triangles[t][k]]);
         out.positionB.push_back(mesh.positionB[mesh.triangles[t][k]]);
+        for (int s = 0; s < 2; ++s) kept[s].push_back(q[s][mesh.triangles[t][k]]);
+        keptSettled.push_back(settled[mesh.triangles[t][k]]);
       }
       tri[k] = i;
       out.cornerA.push_back(mesh.cornerA[3 * t + k]);
@@ -269,15 +285,59 @@ SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization&
   }
   out.seconds = mesh.seconds;
   mesh = std::move(out);
-  if (progress) progress(0.5);
-  if (options.keepMorphUnfolded && options.slideSweeps > 0) {
-    FoldSlideOptions slide;
-    slide.maxError = options.slideMaxError;
-    slide.maxNormalTurn = options.maxNormalTurn;
-    slide.sweeps = options.slideSweeps;
-    st.slid = slideFoldingVertices(mesh, pa, pb, placement, slide, [&](double f) {
-      if (progress) progress(0.5 + 0.5 * f);
-    });
+  for (int s = 0; s < 2; ++s) q[s] = std::move(kept[s]);
+  settled = std::move(keptSettled);
+}
+
+}  // namespace
+
+SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization& pa, const SphereParameterization& pb,
+                                 const Similarity& placement, const SimplifyOptions& options,
+                                 const std::function<void(double)>& progress) {
+  options.validate();
+  const Stopwatch watch;
+  SimplifyStats st;
+  st.trianglesBefore = static_cast<int>(mesh.triangles.size());
+  st.verticesBefore = static_cast<int>(mesh.positionA.size());
+  const std::vector<uint8_t> seams = commonSeamVertices(mesh, pa.mesh, pb.mesh);
+  st.seamVertices = static_cast<int>(std::count_if(seams.begin(), seams.end(), [](uint8_t s) { return s != 0; }));
+  const double diag[2] = {boundingBoxDiagonal(mesh.positionA), boundingBoxDiagonal(mesh.positionB)};
+  const std::vector<Vec3>* x[2] = {&mesh.positionA, &mesh.positionB};
+  std::vector<Quadric> q[2];
+  std::vector<uint8_t> settled(mesh.positionA.size(), 0);  // the slides' (fold_slide.h), carried as the quadrics
+  for (int s = 0; s < 2; ++s) {
+    q[s].assign(mesh.positionA.size(), Quadric::Zero());
+    for (const auto& [i, j, k] : mesh.triangles)
+      for (int v : {i, j, k}) addPlane(q[s][v], (*x[s])[i], (*x[s])[j], (*x[s])[k]);
+  }
+
+  // Rounds of collapses and slides (see the header), until one takes away less than minRoundGain
+  // of the folds. From the second on, the collapses are checked against the surfaces as the slides
+  // are: the slid triangles are off the overlay's planes, which the quadrics carried still are.
+  const bool slides = options.keepMorphUnfolded && options.slideSweeps > 0;
+  std::unique_ptr<FoldSlider> slider;
+  if (slides) slider = std::make_unique<FoldSlider>(pa, pb);
+  FoldSlideOptions slide;
+  slide.maxError = options.slideMaxError;
+  slide.maxNormalTurn = options.maxNormalTurn;
+  slide.sweeps = options.slideSweeps;
+  // Shares: the first round's collapses 0.5, its slides 0.5–0.75, each next round half what is left.
+  double share = 0.5;
+  for (int round = 0; round < options.rounds; ++round) {
+    collapsePass(mesh, pa, pb, placement, options, diag, q, settled, round == 0 ? nullptr : slider.get(), st);
+    ++st.rounds;
+    if (progress && round == 0) progress(share);
+    if (!slides) break;
+    const double from = share, span = round == 0 ? 0.25 : 0.5 * (1 - share);
+    const FoldSlideStats s = slider->slide(
+        mesh, placement, slide, [&](double f) { if (progress) progress(from + span * f); }, &settled);
+    share = from + span;
+    const int before = round == 0 ? s.foldsBefore : st.slid.foldsAfter;
+    if (round == 0) st.slid.foldsBefore = s.foldsBefore;
+    st.slid.foldsAfter = s.foldsAfter;
+    st.slid.slides += s.slides, st.slid.flips += s.flips, st.slid.seconds += s.seconds;
+    st.roundFolds.push_back(s.foldsAfter);
+    if (s.foldsAfter == 0 || before - s.foldsAfter < options.minRoundGain * before) break;
   }
   st.trianglesAfter = static_cast<int>(mesh.triangles.size());
   st.verticesAfter = static_cast<int>(mesh.positionA.size());

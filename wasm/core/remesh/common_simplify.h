@@ -28,9 +28,24 @@
 // tangent frame by 90–180° with an anisotropy of 10–100). A collapse, though, averages such maps,
 // and can fold a triangle that was not folding: no collapse may leave more folding triangles
 // around its vertex than before. Then repair sweeps try, on each triangle still folding, the
-// collapse of one of its edges (within the same bounds) where that leaves fewer folds. Last, on
+// collapse of one of its edges (within the same bounds) where that leaves fewer folds. Then, on
 // the simplified mesh, the vertices of the triangles still folding slide along the surfaces, and
 // their edges flip (fold_slide.h): there the correspondence itself changes.
+//
+// And again, in rounds: the next round's collapses and repairs start from the slid mesh, where
+// folds that no collapse could take away before may now go, and its slides from there. The
+// quadrics are carried through, so they still measure the overlay's planes; the slid triangles
+// are off those planes, though, by up to the slides' bound, and a collapse there could add its own
+// error to theirs unseen (the default pair's A side reached 0.205 % of its diagonal in three
+// rounds). So from the second round on every collapse is also checked against the surfaces as
+// the slides are (FoldSlider::keepsWithin), within slideMaxError. Simplified, hierarchical, most
+// inverted with one round → with rounds (folding anywhere after each round):
+//  - cesium_man↔biped 9 → 0 (1, 0); quadruped↔fox 1 → 0 (4, 0);
+//  - fox↔husky 123 → 58 (172, 133, 122, 113, 109, 108); horse↔deer 73 → 61 (122, 114, 113);
+//  - quadruped↔hexapod 686 → 502 (1 072, 958, 935, 931);
+//  - the default pair (biped↔quadruped by Hips and Head) 782 → 693 (1 156, 1 078, 1 074), its
+//    slides 9.8 s → 17 s natively;
+//  - ε(½) down by up to .046 (fox↔husky .5016 → .4562); Hausdorff at most 0.175 % of the diagonal.
 #pragma once
 
 #include "pairing/placement.h"
@@ -51,12 +66,18 @@ struct SimplifyOptions {
   /// either side's surface, and their edges flip (fold_slide.h), for this many sweeps (0: none),
   /// within maxNormalTurn and slideMaxError of the diagonal, in (0, maxError]: a quarter of the
   /// budget is kept back, as the slides hold the bound on their own samples of the surface and
-  /// the figure samples the character's mesh. Simplified, most inverted before → after,
-  /// hierarchical / piece-wise: cesium_man↔biped 238 → 130 / 442 → 209, quadruped↔fox 76 → 20 /
-  /// 68 → 26, fox↔husky 1 243 → 754 / 1 328 → 756, quadruped↔hexapod 3 672 → 1 861 / 4 491 →
-  /// 2 586; ε(½) up by at most 0.0014; Hausdorff at most 0.168 % of the diagonal.
+  /// the figure samples the character's mesh. When they came, simplified, most inverted before →
+  /// after, hierarchical / piece-wise: cesium_man↔biped 238 → 130 / 442 → 209, quadruped↔fox
+  /// 76 → 20 / 68 → 26, fox↔husky 1 243 → 754 / 1 328 → 756; ε(½) up by at most 0.0014.
   int slideSweeps = 8;
   double slideMaxError = 0.0015;
+  /// >= 1: at most this many rounds of collapses, repairs and slides, while the slides lower the
+  /// folds. A slide moves the correspondence where no collapse undid a fold, and the collapses of
+  /// the next round start from there.
+  int rounds = 8;
+  /// In (0, 1): the rounds stop after one that took away less than this share of the folds it
+  /// started with.
+  double minRoundGain = 0.01;
   /// Throws InputError naming the first option out of range.
   void validate() const;
 };
@@ -66,7 +87,9 @@ struct SimplifyStats {
   int verticesBefore = 0, verticesAfter = 0;
   int seamVertices = 0;  // on a seam of either side before (they go only along it)
   int foldsRepaired = 0;  // edges collapsed by the repair sweeps
-  FoldSlideStats slid;    // the slides and flips after them (fold_slide.h)
+  FoldSlideStats slid;    // the slides and flips of every round (fold_slide.h): folds before the first, after the last
+  int rounds = 0;
+  std::vector<int> roundFolds;  // triangles folding after each round's slides
   double seconds = 0;
 };
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <initializer_list>
 #include <numbers>
+#include <span>
 
 #include "common/error.h"
 #include "common/stopwatch.h"
@@ -24,10 +25,19 @@ void FoldSlideOptions::validate() const {
 
 namespace {
 
+using Triangle = std::array<int, 3>;
+
 double segmentPointDistance(const Vec3& q, const Vec3& r, const Vec3& p) {
   const Vec3 d = r - q;
   const double t = d.squaredNorm() > 0 ? std::clamp((p - q).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
   return (q + t * d - p).norm();
+}
+
+// The distance from p to the nearest of `tris` (vertex triples into X).
+double distanceToTriangles(const std::vector<Vec3>& X, std::span<const Triangle> tris, const Vec3& p) {
+  double least = INFINITY;
+  for (const auto& [i, j, k] : tris) least = std::min(least, (closestPointOnTriangle(p, X[i], X[j], X[k]) - p).norm());
+  return least;
 }
 
 // One side's surface: its mesh, exact distances to it, and per triangle t the triangle across its
@@ -39,6 +49,8 @@ struct Surface {
   std::vector<std::array<int, 3>> across;
   std::vector<int> mark, seen;  // per triangle: the last `reach` that took it, that looked at it
   int visit = 0;
+  std::vector<int> near;        // scratch
+  std::vector<Vec3> covered;
 
   explicit Surface(const Mesh& m)
       : mesh(m), exact(m.positions, m.triangles), across(triangleNeighbors(m.triangles)), mark(m.triangles.size(), -1),
@@ -82,6 +94,58 @@ struct Surface {
       }
   }
 
+  // In `out`, the surface's samples in the box [lo, hi] that `within` takes, of the triangles within
+  // `radius` of p. Denser than Hausdorff's (a 4 × 4 grid and the centroid): the character's own
+  // mesh, whose samples the figure takes, is coarser than this one (segmentation refined it), and
+  // its samples lie between these.
+  template <class Within>
+  void collectSamples(const Vec3& p, double radius, const Vec3& lo, const Vec3& hi, Within&& within, std::vector<Vec3>& out) {
+    out.clear();
+    exact.trianglesNear(p, radius, near);
+    auto look = [&](const Vec3& w) {
+      if ((w.array() >= lo.array()).all() && (w.array() <= hi.array()).all() && within(w)) out.push_back(w);
+    };
+    for (int t : near) {
+      const Vec3 q0 = corner(t, 0), q1 = corner(t, 1), q2 = corner(t, 2);
+      if ((q0.cwiseMax(q1).cwiseMax(q2).array() < lo.array()).any() || (q0.cwiseMin(q1).cwiseMin(q2).array() > hi.array()).any())
+        continue;
+      for (int i = 0; i <= 4; ++i)
+        for (int j = 0; i + j <= 4; ++j) look((i * q0 + j * q1 + (4 - i - j) * q2) / 4);
+      look((q0 + q1 + q2) / 3);
+    }
+  }
+
+  // Whether the triangles `after` (vertex triples into X) may replace `before` within `bound` of
+  // this surface: their edges that are new and their centroids lie within it, and every sample
+  // that `before` covered within it stays covered, by `after` or by `others`.
+  bool keepsWithin(const std::vector<Vec3>& X, std::span<const Triangle> before, std::span<const Triangle> after,
+                   std::span<const Triangle> others, double bound) {
+    auto isEdgeOf = [](std::span<const Triangle> tris, int i, int j) {
+      for (const Triangle& t : tris)
+        for (int k = 0; k < 3; ++k)
+          if ((t[k] == i && t[(k + 1) % 3] == j) || (t[k] == j && t[(k + 1) % 3] == i)) return true;
+      return false;
+    };
+    for (const Triangle& t : after) {
+      if (!(exact.distance((X[t[0]] + X[t[1]] + X[t[2]]) / 3) <= bound)) return false;
+      for (int k = 0; k < 3; ++k)
+        if (!isEdgeOf(before, t[k], t[(k + 1) % 3]) && !(exact.distance(0.5 * (X[t[k]] + X[t[(k + 1) % 3]])) <= bound))
+          return false;
+    }
+    auto distanceTo = [&](std::span<const Triangle> tris, const Vec3& w) { return distanceToTriangles(X, tris, w); };
+    Vec3 centre = Vec3::Zero(), lo = Vec3::Constant(INFINITY), hi = Vec3::Constant(-INFINITY);
+    for (const Triangle& t : before)
+      for (int v : t) centre += X[v] / double(3 * before.size()), lo = lo.cwiseMin(X[v]), hi = hi.cwiseMax(X[v]);
+    double radius = 0;
+    for (const Triangle& t : before)
+      for (int v : t) radius = std::max(radius, (X[v] - centre).norm());
+    lo.array() -= bound, hi.array() += bound;
+    collectSamples(centre, radius + bound, lo, hi, [&](const Vec3& w) { return distanceTo(before, w) <= bound; }, covered);
+    for (const Vec3& w : covered)
+      if (!(distanceTo(after, w) <= bound) && !(distanceTo(others, w) <= bound)) return false;  // (`others` last: `after` covers most)
+    return true;
+  }
+
   // The point nearest to q of the triangles that the last `reach` got to, given one of them
   // within `within` of q (`scratch`: room for the candidates).
   SurfacePoint nearestReached(const Vec3& q, double within, std::vector<int>& scratch) const {
@@ -108,20 +172,41 @@ struct Score {
 
 }  // namespace
 
+struct FoldSlider::Surfaces {
+  Surface side[2];
+};
+
+FoldSlider::FoldSlider(const SphereParameterization& pa, const SphereParameterization& pb)
+    : surfaces_(new Surfaces{{Surface(pa.mesh), Surface(pb.mesh)}}), pa_(pa), pb_(pb) {}
+
+FoldSlider::~FoldSlider() = default;
+
+bool FoldSlider::keepsWithin(int side, const std::vector<Vec3>& x, std::span<const std::array<int, 3>> before,
+                             std::span<const std::array<int, 3>> after, std::span<const std::array<int, 3>> others,
+                             double bound) {
+  return surfaces_->side[side].keepsWithin(x, before, after, others, bound);
+}
+
 FoldSlideStats slideFoldingVertices(CommonMesh& mesh, const SphereParameterization& pa,
                                     const SphereParameterization& pb, const Similarity& placement,
                                     const FoldSlideOptions& options, const std::function<void(double)>& progress) {
+  return FoldSlider(pa, pb).slide(mesh, placement, options, progress);
+}
+
+FoldSlideStats FoldSlider::slide(CommonMesh& mesh, const Similarity& placement, const FoldSlideOptions& options,
+                                 const std::function<void(double)>& progress, std::vector<uint8_t>* settled) {
   options.validate();
+  if (settled && settled->size() != mesh.positionA.size()) throw InvariantError("fold slide: one settled flag per vertex");
   const Stopwatch watch;
   const int V = static_cast<int>(mesh.positionA.size()), T = static_cast<int>(mesh.triangles.size());
   std::vector<Vec3>* x[2] = {&mesh.positionA, &mesh.positionB};
   std::vector<SurfacePoint>* corners[2] = {&mesh.cornerA, &mesh.cornerB};
-  Surface surface[2] = {Surface(pa.mesh), Surface(pb.mesh)};
+  Surface (&surface)[2] = surfaces_->side;
   const double diag[2] = {boundingBoxDiagonal(mesh.positionA), boundingBoxDiagonal(mesh.positionB)};
   const double bound[2] = {options.maxError * diag[0], options.maxError * diag[1]};
   const double tiny[2] = {1e-14 * diag[0] * diag[0], 1e-14 * diag[1] * diag[1]};
   const double cosTurn = std::cos(options.maxNormalTurn), tau = options.margin;
-  const std::vector<uint8_t> seam = commonSeamVertices(mesh, pa.mesh, pb.mesh);
+  const std::vector<uint8_t> seam = commonSeamVertices(mesh, pa_.mesh, pb_.mesh);
   std::vector<Vec3> placedB;
   placedB.reserve(V);
   for (const Vec3& p : mesh.positionB) placedB.push_back(placement.apply(p));
@@ -160,19 +245,14 @@ FoldSlideStats slideFoldingVertices(CommonMesh& mesh, const SphereParameterizati
     for (int k = 0; k < 3; ++k) least = std::min(least, n.dot(surface[s].unitNormal(at[k]->triangle)) / length);
     return least;
   };
-  auto distanceToTriangles = [&](int s, std::initializer_list<std::array<int, 3>> tris, const Vec3& p) {
-    const auto& X = *x[s];
-    double least = INFINITY;
-    for (const auto& [i, j, k] : tris) least = std::min(least, (closestPointOnTriangle(p, X[i], X[j], X[k]) - p).norm());
-    return least;
-  };
   auto distanceToStar = [&](int s, int v, const Vec3& p) {
     double least = INFINITY;
-    for (int c : around[v]) least = std::min(least, distanceToTriangles(s, {mesh.triangles[c / 3]}, p));
+    for (int c : around[v]) least = std::min(least, distanceToTriangles(*x[s], {&mesh.triangles[c / 3], 1}, p));
     return least;
   };
 
-  std::vector<int> seeds, reach, near, scratch, neighbourhood;
+  std::vector<int> seeds, reach, scratch, neighbourhood;
+  std::vector<Triangle> others;
   // The triangles with a corner at one of `vertices`' ring (what may cover what they uncover).
   auto collectNeighbourhood = [&](std::initializer_list<int> vertices) {
     neighbourhood.clear();
@@ -193,31 +273,6 @@ FoldSlideStats slideFoldingVertices(CommonMesh& mesh, const SphereParameterizati
   };
   std::vector<Vec3> covered;
   std::vector<double> cosNow;
-  // The surface's samples that `within` covers, of the surface triangles within `radius` of p.
-  // Denser than Hausdorff's (a 4 × 4 grid and the centroid): the character's own mesh, whose
-  // samples the figure takes, is coarser than this one (segmentation refined it), and its samples
-  // lie between these. Only samples in the box [lo, hi] are looked at.
-  auto collectCovered = [&](int s, const Vec3& p, double radius, const Vec3& lo, const Vec3& hi, auto&& within) {
-    covered.clear();
-    surface[s].exact.trianglesNear(p, radius, near);
-    auto look = [&](const Vec3& w) {
-      if ((w.array() >= lo.array()).all() && (w.array() <= hi.array()).all() && within(w)) covered.push_back(w);
-    };
-    for (int t : near) {
-      const Vec3 q0 = surface[s].corner(t, 0), q1 = surface[s].corner(t, 1), q2 = surface[s].corner(t, 2);
-      if ((q0.cwiseMax(q1).cwiseMax(q2).array() < lo.array()).any() || (q0.cwiseMin(q1).cwiseMin(q2).array() > hi.array()).any())
-        continue;
-      for (int i = 0; i <= 4; ++i)
-        for (int j = 0; i + j <= 4; ++j) look((i * q0 + j * q1 + (4 - i - j) * q2) / 4);
-      look((q0 + q1 + q2) / 3);
-    }
-  };
-  // The box of `vertices` on side s, grown by the bound.
-  auto boxOf = [&](int s, std::initializer_list<int> vertices, Vec3& lo, Vec3& hi) {
-    lo = Vec3::Constant(INFINITY), hi = Vec3::Constant(-INFINITY);
-    for (int w : vertices) lo = lo.cwiseMin((*x[s])[w]), hi = hi.cwiseMax((*x[s])[w]);
-    lo.array() -= bound[s], hi.array() += bound[s];
-  };
 
   // Moves v to its best allowed place on either side (see the header), if that beats where it
   // is; returns whether it moved.
@@ -250,7 +305,8 @@ FoldSlideStats slideFoldingVertices(CommonMesh& mesh, const SphereParameterizati
       for (int c : around[v])
         for (int w : mesh.triangles[c / 3]) lo = lo.cwiseMin(X[w]), hi = hi.cwiseMax(X[w]);
       lo.array() -= bound[s], hi.array() += bound[s];
-      collectCovered(s, p, longest + bound[s], lo, hi, [&](const Vec3& w) { return distanceToStar(s, v, w) <= bound[s]; });
+      surface[s].collectSamples(p, longest + bound[s], lo, hi, [&](const Vec3& w) { return distanceToStar(s, v, w) <= bound[s]; },
+                                covered);
       covered.push_back(p);
       // What the triangles about the star, which do not move, cover stays covered.
       collectNeighbourhood({v});
@@ -337,7 +393,9 @@ FoldSlideStats slideFoldingVertices(CommonMesh& mesh, const SphereParameterizati
     add(before, one), add(before, two), add(after, n1), add(after, n2);
     if (!after.beats(before)) return false;
     collectNeighbourhood({p, q, r, s});
-    std::erase_if(neighbourhood, [&](int o) { return o == t || o == t2; });
+    others.clear();
+    for (int o : neighbourhood)
+      if (o != t && o != t2) others.push_back(mesh.triangles[o]);
     for (int side = 0; side < 2; ++side) {
       const auto& C = *corners[side];
       const Mesh& m = surface[side].mesh;
@@ -346,19 +404,8 @@ FoldSlideStats slideFoldingVertices(CommonMesh& mesh, const SphereParameterizati
       const SurfacePoint *at1[3] = {&C[cp], &C[cs], &C[cr]}, *at2[3] = {&C[cs], &C[cq], &C[cr]};
       const double was = std::min(leastCosine(side, one, atOne), leastCosine(side, {q, p, s}, atTwo));
       if (std::min(leastCosine(side, n1, at1), leastCosine(side, n2, at2)) < std::min(cosTurn, was)) return false;
-      const auto& X = *x[side];
-      for (const Vec3& y : {Vec3(0.5 * (X[r] + X[s])), Vec3((X[p] + X[s] + X[r]) / 3), Vec3((X[s] + X[q] + X[r]) / 3)})
-        if (!(surface[side].exact.distance(y) <= bound[side])) return false;
-      const Vec3 centre = 0.25 * (X[p] + X[q] + X[r] + X[s]);
-      double radius = 0;
-      for (int w : {p, q, r, s}) radius = std::max(radius, (X[w] - centre).norm());
-      Vec3 lo, hi;
-      boxOf(side, {p, q, r, s}, lo, hi);
-      collectCovered(side, centre, radius + bound[side], lo, hi,
-                     [&](const Vec3& w) { return distanceToTriangles(side, {one, two}, w) <= bound[side]; });
-      for (const Vec3& w : covered)
-        if (!(distanceToTriangles(side, {n1, n2}, w) <= bound[side]) && !neighbourhoodCovers(side, w))
-          return false;  // (the neighbourhood last: the new pair covers most)
+      const Triangle was2[2] = {one, two}, is2[2] = {n1, n2};
+      if (!surface[side].keepsWithin(*x[side], was2, is2, others, bound[side])) return false;
     }
     const int from1[3] = {cp, cs, cr}, from2[3] = {cs, cq, cr};  // p s r, s q r
     SurfacePoint ca[6], cb[6];
@@ -378,9 +425,13 @@ FoldSlideStats slideFoldingVertices(CommonMesh& mesh, const SphereParameterizati
   };
 
   // A vertex's slide depends only on its triangles: one that failed is tried again only after one
-  // of them changed (`touched` after `failed`, on one clock).
+  // of them changed (`touched` after `failed`, on one clock), in this call or, by `settled`, since
+  // the last.
   std::vector<long> failed(V, -1), touched(V, 0);
-  long clock = 0;
+  long clock = 1;
+  if (settled)
+    for (int v = 0; v < V; ++v)
+      if ((*settled)[v]) failed[v] = 1;
   auto touch = [&](std::initializer_list<int> vertices) {
     ++clock;
     for (int v : vertices)
@@ -413,6 +464,8 @@ FoldSlideStats slideFoldingVertices(CommonMesh& mesh, const SphereParameterizati
     }
     if (changed == 0) break;
   }
+  if (settled)
+    for (int v = 0; v < V; ++v) (*settled)[v] = failed[v] > touched[v];
   st.seconds = watch.seconds();
   return st;
 }

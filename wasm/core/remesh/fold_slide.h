@@ -37,7 +37,10 @@
 // SurfacePoints of each side; both sides stay within the bound at every sample that was within it.
 #pragma once
 
+#include <cstdint>
 #include <functional>
+#include <memory>
+#include <span>
 
 #include "pairing/placement.h"
 #include "remesh/common_mesh.h"
@@ -63,10 +66,42 @@ struct FoldSlideStats {
   double seconds = 0;
 };
 
-/// Slides vertices of `mesh` (see above); `pa`, `pb` are the sides' parameterizations (their
-/// meshes are the surfaces), `placement` puts B in A's frame for the morph. `progress` (may be
-/// empty) gets the share of `sweeps` done, every 256 folding triangles. Cost: O(F) to set up,
-/// then per folding triangle O(directions · the surface triangles within reach of its vertices).
+/// Slides vertices of common meshes of one pair of characters (see above). The surfaces the slides
+/// search (exact distances, the triangles' neighbours across seamless edges) are built once, for
+/// every mesh slid: the simplification slides after each of its rounds (common_simplify.h).
+class FoldSlider {
+ public:
+  /// `pa`, `pb`: the sides' parameterizations (their meshes are the surfaces); they must outlive
+  /// the slider. Cost: O(F) in their triangles.
+  FoldSlider(const SphereParameterization& pa, const SphereParameterization& pb);
+  ~FoldSlider();
+  FoldSlider(const FoldSlider&) = delete;
+  FoldSlider& operator=(const FoldSlider&) = delete;
+
+  /// Slides vertices of `mesh`, a common mesh of pa and pb; `placement` puts B in A's frame for
+  /// the morph. `progress` (may be empty) gets the share of `sweeps` done, every 256 folding
+  /// triangles. Cost: O(F) to set up, then per folding triangle O(directions · the surface
+  /// triangles within reach of its vertices). `settled` (may be null), one flag per vertex, in
+  /// and out: where a vertex's slide failed and nothing about it changed since; it is not tried
+  /// again until one of its triangles changes.
+  FoldSlideStats slide(CommonMesh& mesh, const Similarity& placement, const FoldSlideOptions& options = {},
+                       const std::function<void(double)>& progress = {}, std::vector<uint8_t>* settled = nullptr);
+
+  /// Whether the triangles `after` (vertex triples into x, side `side`'s positions: 0 for A, 1
+  /// for B) may replace `before` within `bound` (a distance) of that side's surface, as a slide
+  /// or a flip is checked (see above): the centroids and new edges of `after` lie within it, and
+  /// every sample of the surface that `before` covered within it stays covered, by `after` or by
+  /// `others` (the triangles about them).
+  bool keepsWithin(int side, const std::vector<Vec3>& x, std::span<const std::array<int, 3>> before,
+                   std::span<const std::array<int, 3>> after, std::span<const std::array<int, 3>> others, double bound);
+
+ private:
+  struct Surfaces;
+  std::unique_ptr<Surfaces> surfaces_;
+  const SphereParameterization &pa_, &pb_;
+};
+
+/// One slide of `mesh` with a slider built for it alone (FoldSlider).
 FoldSlideStats slideFoldingVertices(CommonMesh& mesh, const SphereParameterization& pa,
                                     const SphereParameterization& pb, const Similarity& placement,
                                     const FoldSlideOptions& options = {},

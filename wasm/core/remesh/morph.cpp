@@ -68,7 +68,8 @@ nlohmann::json morphToJson(const Morph& m, const Alignment& alignment) {
     j["simplify"] = {{"triangles_before", s.trianglesBefore}, {"triangles_after", s.trianglesAfter},
                      {"vertices_before", s.verticesBefore},   {"vertices_after", s.verticesAfter},
                      {"seam_vertices", s.seamVertices},       {"folds_repaired", s.foldsRepaired},
-                     {"seconds", s.seconds},
+                     {"seconds", s.seconds},              {"rounds", s.rounds},
+                     {"round_folds", s.roundFolds},
                      {"slide", {{"folds_before", s.slid.foldsBefore}, {"folds_after", s.slid.foldsAfter},
                                 {"slides", s.slid.slides}, {"flips", s.slid.flips}, {"seconds", s.slid.seconds}}}};
   }
