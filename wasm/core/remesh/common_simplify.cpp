@@ -49,13 +49,13 @@ struct Candidate {
 };
 
 // One pass of collapses (cheapest first) and repair sweeps over `mesh`, then its compaction.
-// Carried to the compacted mesh's vertices: `q`, per side, per vertex, the quadric of the planes
-// merged into it, and `settled`, the slides' flags (FoldSlider::slide), cleared where a collapse
-// changed a vertex's triangles. `diag`: the sides' bounding-box diagonals. With `exact`, every
-// collapse also keeps both sides within slideMaxError (FoldSlider::keepsWithin).
+// `locked`: the mesh's seam vertices (commonSeamVertices). `q`: per side, per vertex, the quadric
+// of the planes merged into it, carried to the compacted mesh's vertices. `diag`: the sides'
+// bounding-box diagonals. With `exact`, every collapse also keeps both sides within slideMaxError
+// (FoldSlider::keepsWithin).
 void collapsePass(CommonMesh& mesh, const SphereParameterization& pa, const SphereParameterization& pb,
-                  const Similarity& placement, const SimplifyOptions& options, const double diag[2],
-                  std::vector<Quadric> (&q)[2], std::vector<uint8_t>& settled, FoldSlider* exact, SimplifyStats& st) {
+                  const std::vector<uint8_t>& locked, const Similarity& placement, const SimplifyOptions& options,
+                  const double diag[2], std::vector<Quadric> (&q)[2], FoldSlider* exact, SimplifyStats& st) {
   const int V = static_cast<int>(mesh.positionA.size()), T = static_cast<int>(mesh.triangles.size());
   const std::vector<Vec3>* x[2] = {&mesh.positionA, &mesh.positionB};
   const double limit[2] = {std::pow(options.maxError * diag[0], 2), std::pow(options.maxError * diag[1], 2)};
@@ -72,7 +72,6 @@ void collapsePass(CommonMesh& mesh, const SphereParameterization& pa, const Sphe
   };
 
   // Seams of either side lock their vertices, but along the seam where it is straight (below).
-  const std::vector<uint8_t> locked = commonSeamVertices(mesh, pa.mesh, pb.mesh);
   std::vector<SurfacePoint>* corners[2] = {&mesh.cornerA, &mesh.cornerB};
   const Mesh* surfaceOf[2] = {&pa.mesh, &pb.mesh};
   std::vector<std::vector<int>> around(V);
@@ -222,8 +221,6 @@ void collapsePass(CommonMesh& mesh, const SphereParameterization& pa, const Sphe
     }
     around[u].clear();
     for (int s = 0; s < 2; ++s) q[s][v] += q[s][u];
-    settled[v] = 0;
-    for (int w : ringU) settled[w] = 0;
     stamp[u] = -1;
     ++stamp[v];
     std::erase_if(around[v], [&](int t) { return removed[t] != 0; });
@@ -259,7 +256,6 @@ void collapsePass(CommonMesh& mesh, const SphereParameterization& pa, const Sphe
   // Compact.
   std::vector<int> index(V, -1);
   std::vector<Quadric> kept[2];
-  std::vector<uint8_t> keptSettled;
   CommonMesh out;
   out.crossings = mesh.crossings;
   out.flips = mesh.flips;
@@ -274,7 +270,6 @@ void collapsePass(CommonMesh& mesh, const SphereParameterization& pa, const Sphe
         out.positionA.push_back(mesh.positionA[mesh.triangles[t][k]]);
         out.positionB.push_back(mesh.positionB[mesh.triangles[t][k]]);
         for (int s = 0; s < 2; ++s) kept[s].push_back(q[s][mesh.triangles[t][k]]);
-        keptSettled.push_back(settled[mesh.triangles[t][k]]);
       }
       tri[k] = i;
       out.cornerA.push_back(mesh.cornerA[3 * t + k]);
@@ -286,7 +281,6 @@ void collapsePass(CommonMesh& mesh, const SphereParameterization& pa, const Sphe
   out.seconds = mesh.seconds;
   mesh = std::move(out);
   for (int s = 0; s < 2; ++s) q[s] = std::move(kept[s]);
-  settled = std::move(keptSettled);
 }
 
 }  // namespace
@@ -299,12 +293,9 @@ SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization&
   SimplifyStats st;
   st.trianglesBefore = static_cast<int>(mesh.triangles.size());
   st.verticesBefore = static_cast<int>(mesh.positionA.size());
-  const std::vector<uint8_t> seams = commonSeamVertices(mesh, pa.mesh, pb.mesh);
-  st.seamVertices = static_cast<int>(std::count_if(seams.begin(), seams.end(), [](uint8_t s) { return s != 0; }));
   const double diag[2] = {boundingBoxDiagonal(mesh.positionA), boundingBoxDiagonal(mesh.positionB)};
   const std::vector<Vec3>* x[2] = {&mesh.positionA, &mesh.positionB};
   std::vector<Quadric> q[2];
-  std::vector<uint8_t> settled(mesh.positionA.size(), 0);  // the slides' (fold_slide.h), carried as the quadrics
   for (int s = 0; s < 2; ++s) {
     q[s].assign(mesh.positionA.size(), Quadric::Zero());
     for (const auto& [i, j, k] : mesh.triangles)
@@ -324,13 +315,16 @@ SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization&
   // Shares: the first round's collapses 0.5, its slides 0.5–0.75, each next round half what is left.
   double share = 0.5;
   for (int round = 0; round < options.rounds; ++round) {
-    collapsePass(mesh, pa, pb, placement, options, diag, q, settled, round == 0 ? nullptr : slider.get(), st);
+    const std::vector<uint8_t> seams = commonSeamVertices(mesh, pa.mesh, pb.mesh);
+    if (round == 0) st.seamVertices = static_cast<int>(std::count_if(seams.begin(), seams.end(), [](uint8_t s) { return s != 0; }));
+    collapsePass(mesh, pa, pb, seams, placement, options, diag, q, round == 0 ? nullptr : slider.get(), st);
     ++st.rounds;
     if (progress && round == 0) progress(share);
     if (!slides) break;
     const double from = share, span = round == 0 ? 0.25 : 0.5 * (1 - share);
-    const FoldSlideStats s = slider->slide(
-        mesh, placement, slide, [&](double f) { if (progress) progress(from + span * f); }, &settled);
+    const FoldSlideStats s = slider->slide(mesh, placement, slide, [&](double f) {
+      if (progress) progress(from + span * f);
+    });
     share = from + span;
     const int before = round == 0 ? s.foldsBefore : st.slid.foldsAfter;
     if (round == 0) st.slid.foldsBefore = s.foldsBefore;

@@ -132,7 +132,6 @@ struct Surface {
         if (!isEdgeOf(before, t[k], t[(k + 1) % 3]) && !(exact.distance(0.5 * (X[t[k]] + X[t[(k + 1) % 3]])) <= bound))
           return false;
     }
-    auto distanceTo = [&](std::span<const Triangle> tris, const Vec3& w) { return distanceToTriangles(X, tris, w); };
     Vec3 centre = Vec3::Zero(), lo = Vec3::Constant(INFINITY), hi = Vec3::Constant(-INFINITY);
     for (const Triangle& t : before)
       for (int v : t) centre += X[v] / double(3 * before.size()), lo = lo.cwiseMin(X[v]), hi = hi.cwiseMax(X[v]);
@@ -140,9 +139,11 @@ struct Surface {
     for (const Triangle& t : before)
       for (int v : t) radius = std::max(radius, (X[v] - centre).norm());
     lo.array() -= bound, hi.array() += bound;
-    collectSamples(centre, radius + bound, lo, hi, [&](const Vec3& w) { return distanceTo(before, w) <= bound; }, covered);
+    collectSamples(centre, radius + bound, lo, hi, [&](const Vec3& w) { return distanceToTriangles(X, before, w) <= bound; },
+                   covered);
     for (const Vec3& w : covered)
-      if (!(distanceTo(after, w) <= bound) && !(distanceTo(others, w) <= bound)) return false;  // (`others` last: `after` covers most)
+      if (!(distanceToTriangles(X, after, w) <= bound) && !(distanceToTriangles(X, others, w) <= bound))
+        return false;  // (`others` last: `after` covers most)
     return true;
   }
 
@@ -194,9 +195,8 @@ FoldSlideStats slideFoldingVertices(CommonMesh& mesh, const SphereParameterizati
 }
 
 FoldSlideStats FoldSlider::slide(CommonMesh& mesh, const Similarity& placement, const FoldSlideOptions& options,
-                                 const std::function<void(double)>& progress, std::vector<uint8_t>* settled) {
+                                 const std::function<void(double)>& progress) {
   options.validate();
-  if (settled && settled->size() != mesh.positionA.size()) throw InvariantError("fold slide: one settled flag per vertex");
   const Stopwatch watch;
   const int V = static_cast<int>(mesh.positionA.size()), T = static_cast<int>(mesh.triangles.size());
   std::vector<Vec3>* x[2] = {&mesh.positionA, &mesh.positionB};
@@ -425,13 +425,9 @@ FoldSlideStats FoldSlider::slide(CommonMesh& mesh, const Similarity& placement, 
   };
 
   // A vertex's slide depends only on its triangles: one that failed is tried again only after one
-  // of them changed (`touched` after `failed`, on one clock), in this call or, by `settled`, since
-  // the last.
+  // of them changed (`touched` after `failed`, on one clock).
   std::vector<long> failed(V, -1), touched(V, 0);
-  long clock = 1;
-  if (settled)
-    for (int v = 0; v < V; ++v)
-      if ((*settled)[v]) failed[v] = 1;
+  long clock = 0;
   auto touch = [&](std::initializer_list<int> vertices) {
     ++clock;
     for (int v : vertices)
@@ -464,8 +460,6 @@ FoldSlideStats FoldSlider::slide(CommonMesh& mesh, const Similarity& placement, 
     }
     if (changed == 0) break;
   }
-  if (settled)
-    for (int v = 0; v < V; ++v) (*settled)[v] = failed[v] > touched[v];
   st.seconds = watch.seconds();
   return st;
 }

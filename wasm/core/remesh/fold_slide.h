@@ -37,7 +37,6 @@
 // SurfacePoints of each side; both sides stay within the bound at every sample that was within it.
 #pragma once
 
-#include <cstdint>
 #include <functional>
 #include <memory>
 #include <span>
@@ -81,11 +80,9 @@ class FoldSlider {
   /// Slides vertices of `mesh`, a common mesh of pa and pb; `placement` puts B in A's frame for
   /// the morph. `progress` (may be empty) gets the share of `sweeps` done, every 256 folding
   /// triangles. Cost: O(F) to set up, then per folding triangle O(directions · the surface
-  /// triangles within reach of its vertices). `settled` (may be null), one flag per vertex, in
-  /// and out: where a vertex's slide failed and nothing about it changed since; it is not tried
-  /// again until one of its triangles changes.
+  /// triangles within reach of its vertices).
   FoldSlideStats slide(CommonMesh& mesh, const Similarity& placement, const FoldSlideOptions& options = {},
-                       const std::function<void(double)>& progress = {}, std::vector<uint8_t>* settled = nullptr);
+                       const std::function<void(double)>& progress = {});
 
   /// Whether the triangles `after` (vertex triples into x, side `side`'s positions: 0 for A, 1
   /// for B) may replace `before` within `bound` (a distance) of that side's surface, as a slide
