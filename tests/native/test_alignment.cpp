@@ -663,14 +663,11 @@ TEST_P(AlignPairingFile, KeepsTheInvariants) {
 // Eq. 6.5, BoneAxisOptions::gamma; before the piece-wise turn came from the surfaces,
 // piecewise_roll.h, 0.385 against 0.514).
 TEST(AlignCharacters, CesiumManToBipedHierarchicalMorphDistortsLessThanPiecewise) {
-  const std::optional<sm::Character> a = smtest::characterByStem("cesium_man"), b = smtest::characterByStem("biped");
-  SM_REQUIRE_CORPUS(std::string(a ? "present" : ""));
-  const sm::Segmentation segA = sm::segmentCharacter(*a), segB = sm::segmentCharacter(*b);
-  std::ifstream in(std::string(SM_PAIRS_DIR) + "/cesium_man-biped.json");
-  ASSERT_TRUE(in);
-  const sm::Pairing pairing = sm::pairingFromJson(nlohmann::json::parse(in), a->skeleton, b->skeleton);
-  const sm::MajorPairs major = sm::validateMajorPairs(pairing, *a, segA, *b, segB);
-  const sm::SphereParameterization pa = sm::parameterizeHierarchical(*a, segA), pb = sm::parameterizeHierarchical(*b, segB);
+  const std::optional<smtest::PreparedPair> r = smtest::prepareTestPair("cesium_man-biped");
+  SM_REQUIRE_CORPUS(std::string(r ? "present" : ""));
+  const sm::Character *a = &r->a, *b = &r->b;
+  const sm::MajorPairs& major = r->major;
+  const sm::SphereParameterization &pa = r->pa, &pb = r->pb;
   double epsilon[2];
   for (const bool piecewise : {false, true}) {
     sm::AlignOptions options;
@@ -712,6 +709,41 @@ TEST(AlignCharacters, CesiumManToBipedHierarchicalMorphDistortsLessThanPiecewise
   }
   std::printf("cesium_man-biped: ε at u = ½ hierarchical %.4f, piece-wise %.4f\n", epsilon[0], epsilon[1]);
   EXPECT_LT(epsilon[0], epsilon[1]);
+}
+
+// Issue 6, items 2 and 5 on two flat-shaded characters (corpus): every edge of deer and husky is a
+// crease, and no seam (common_mesh.h). The simplification crosses the creases, checked against
+// the surfaces there (common_simplify.h), and keeps both sides within 0.2 % of their diagonals;
+// each side's triangles stay flat-shaded. Measured, hierarchical: with every crease a seam
+// (before), 44 458 of the overlay's 180 826 vertices on seams, 130 most inverted, 14 170
+// triangles; crossing the creases on the quadrics alone, the A side 0.331 % off; now 5 220 seam
+// vertices, 45 most inverted, 9 852 triangles, Hausdorff 0.150 % and 0.149 %.
+TEST(CommonSimplify, FlatShadedDeerAndHuskyCrossTheirCreasesWithinTheBound) {
+  const std::optional<smtest::PreparedPair> r = smtest::prepareTestPair("deer-husky");
+  SM_REQUIRE_CORPUS(std::string(r ? "present" : ""));
+  const sm::SphereParameterization &pa = r->pa, &pb = r->pb;
+  for (const sm::SphereParameterization* p : {&pa, &pb})
+    for (int t = 0; t < p->mesh.triangleCount(); ++t) ASSERT_TRUE(sm::flatShaded(p->mesh, t)) << "triangle " << t;
+  const sm::Alignment al = sm::alignCharacters(pa, pb, r->major, sm::placementOfB(r->major, r->a.skeleton, r->b.skeleton));
+  sm::MorphOptions options;
+  options.simplify = true;
+  const sm::Morph m = sm::morphCharacters(al, r->a, pa, r->b, pb, options);
+  const sm::SimplifyStats& st = *m.simplified;
+  std::printf("deer-husky simplified: %d → %d triangles, %d seam vertices of %d, Hausdorff %.4f %% and %.4f %%, %d most "
+              "inverted\n",
+              st.trianglesBefore, st.trianglesAfter, st.seamVertices, st.verticesBefore, 100 * m.exactness.hausdorffA,
+              100 * m.exactness.hausdorffB, m.figures.invertedMorphedMax);
+  EXPECT_TRUE(sm::commonMeshTopology(m.common).isSphere());
+  EXPECT_LE(m.exactness.hausdorffA, 0.002);
+  EXPECT_LE(m.exactness.hausdorffB, 0.002);
+  EXPECT_LT(st.seamVertices, st.verticesBefore / 10);  // UV seams only
+  EXPECT_LT(m.figures.invertedMorphedMax, 100);
+  for (const auto& [side, p] : {std::pair{sm::Side::A, &pa}, std::pair{sm::Side::B, &pb}}) {
+    const sm::CommonSide s = sm::commonSide(m.common, side, *p);
+    int notFlat = 0;
+    for (int t = 0; t < s.mesh.triangleCount(); ++t) notFlat += !sm::flatShaded(s.mesh, t);
+    EXPECT_EQ(notFlat, 0);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Corpus, AlignPairingFile,

@@ -544,6 +544,68 @@ void expectBothSidesExact(const sm::CommonMesh& cm, const sm::SphereParameteriza
 
 }  // namespace
 
+namespace {
+
+// Three triangles about vertex 0 of a roof with its ridge along x (0 → 1): two on the slope y > 0
+// (one plane), one on y < 0 (another), flat-shaded: each triangle's corners carry its plane's
+// normal.
+sm::SphereParameterization flatShadedRoof() {
+  sm::SphereParameterization p;
+  p.mesh.positions = {{0, 0, 1}, {1, 0, 1}, {1, 1, 0}, {0, 1, 0}, {0, -1, 0}};
+  p.mesh.triangles = {{0, 1, 2}, {0, 2, 3}, {1, 0, 4}};
+  p.mesh.triangleMaterial = {0, 0, 0};
+  for (const auto& [i, j, k] : p.mesh.triangles) {
+    const sm::Vec3& a = p.mesh.positions[i];
+    const sm::Vec3f n = (p.mesh.positions[j] - a).cross(p.mesh.positions[k] - a).normalized().cast<float>();
+    p.mesh.cornerNormals.insert(p.mesh.cornerNormals.end(), {n, n, n});
+  }
+  for (std::size_t v = 0; v < p.mesh.positions.size(); ++v) {
+    p.skin.joints.push_back(0);
+    p.skin.weights.push_back(1);
+    p.skin.offsets.push_back(int(v) + 1);
+  }
+  return p;
+}
+
+}  // namespace
+
+// Between two flat-shaded triangles a change of normal is a crease, not a seam: the corners at the
+// ridge carry the same attributes (but for a material or a smooth normal), and a common triangle
+// whose corners lie in flat-shaded triangles stays flat, with the normal two corners share.
+TEST(CommonMesh, ACreaseBetweenFlatShadedTrianglesIsNoSeamAndTheirPiecesStayFlat) {
+  sm::SphereParameterization roof = flatShadedRoof();
+  const sm::Mesh& m = roof.mesh;
+  for (int t = 0; t < 3; ++t) EXPECT_TRUE(sm::flatShaded(m, t));
+  const sm::SurfacePoint slopeAt0{0, sm::Vec3::Unit(0)}, otherSlopeAt0{2, sm::Vec3::Unit(1)};
+  ASSERT_LT(m.cornerNormals[0].dot(m.cornerNormals[6]), 0.9f);  // the roof's two planes
+  EXPECT_TRUE(sm::sameCornerAttributes(m, slopeAt0, otherSlopeAt0));
+  {
+    sm::Mesh smooth = m;  // one corner's normal off its plane's: the triangle is smoothly shaded
+    smooth.cornerNormals[7] = (smooth.cornerNormals[7] + sm::Vec3f(0.1f, 0, 0)).normalized();
+    EXPECT_FALSE(sm::flatShaded(smooth, 2));
+    EXPECT_FALSE(sm::sameCornerAttributes(smooth, slopeAt0, otherSlopeAt0));
+    sm::Mesh painted = m;
+    painted.triangleMaterial[2] = 1;
+    EXPECT_FALSE(sm::sameCornerAttributes(painted, slopeAt0, otherSlopeAt0));
+  }
+  // One common triangle with two corners on the slope y > 0 and one on the other side of the
+  // ridge (as a collapse across it leaves one), and one within the other slope.
+  sm::CommonMesh cm;
+  cm.positionA = cm.positionB = {{0, 0, 1}, {1, 1, 0}, {0, -1, 0}, {1, 0, 1}};
+  cm.triangles = {{0, 2, 1}, {3, 0, 2}};
+  cm.cornerA = {slopeAt0, {2, sm::Vec3::Unit(2)}, {0, sm::Vec3::Unit(2)}, {2, sm::Vec3::Unit(0)}, otherSlopeAt0, {2, sm::Vec3::Unit(2)}};
+  cm.cornerB = cm.cornerA;
+  cm.trianglePair = {0, 0};
+  const sm::CommonSide side = sm::commonSide(cm, sm::Side::A, roof);
+  for (int c = 0; c < 3; ++c) EXPECT_TRUE(side.mesh.cornerNormals[c].isApprox(m.cornerNormals[0], 1e-6f)) << "corner " << c;
+  for (int c = 3; c < 6; ++c) EXPECT_TRUE(side.mesh.cornerNormals[c].isApprox(m.cornerNormals[6], 1e-6f)) << "corner " << c;
+  // On a smoothly shaded side every corner keeps its own normal.
+  roof.mesh.cornerNormals[7] = (roof.mesh.cornerNormals[7] + sm::Vec3f(0.1f, 0, 0)).normalized();
+  const sm::CommonSide smooth = sm::commonSide(cm, sm::Side::A, roof);
+  EXPECT_TRUE(smooth.mesh.cornerNormals[1].isApprox(roof.mesh.cornerNormals[8], 1e-6f));
+  EXPECT_TRUE(smooth.mesh.cornerNormals[0].isApprox(roof.mesh.cornerNormals[0], 1e-6f));
+}
+
 // Options out of range are refused with an error naming the option, before any work.
 TEST(CommonSimplify, OptionsOutOfRangeNameTheOption) {
   const std::pair<const char*, void (*)(sm::SimplifyOptions&)> cases[] = {

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <stdexcept>
 
 namespace smtest {
 
@@ -32,17 +34,32 @@ std::optional<sm::Character> characterByStem(const std::string& stem) {
   return sm::loadGltfFile(path);
 }
 
-PreparedPair prepareBuiltinPair(const std::string& a, const std::string& b, const std::string& pairsJson) {
+namespace {
+PreparedPair preparePair(sm::Character a, sm::Character b, const nlohmann::json& pairsJson) {
   PreparedPair r;
-  r.a = sm::builtinCharacter(a).make();
-  r.b = sm::builtinCharacter(b).make();
+  r.a = std::move(a);
+  r.b = std::move(b);
   r.segA = sm::segmentCharacter(r.a);
   r.segB = sm::segmentCharacter(r.b);
-  const sm::Pairing pairing = sm::pairingFromJson(nlohmann::json::parse(pairsJson), r.a.skeleton, r.b.skeleton);
+  const sm::Pairing pairing = sm::pairingFromJson(pairsJson, r.a.skeleton, r.b.skeleton);
   r.major = sm::validateMajorPairs(pairing, r.a, r.segA, r.b, r.segB);
   r.pa = sm::parameterizeHierarchical(r.a, r.segA);
   r.pb = sm::parameterizeHierarchical(r.b, r.segB);
   return r;
+}
+}  // namespace
+
+PreparedPair prepareBuiltinPair(const std::string& a, const std::string& b, const std::string& pairsJson) {
+  return preparePair(sm::builtinCharacter(a).make(), sm::builtinCharacter(b).make(), nlohmann::json::parse(pairsJson));
+}
+
+std::optional<PreparedPair> prepareTestPair(const std::string& name) {
+  const std::size_t dash = name.find('-');
+  std::optional<sm::Character> a = characterByStem(name.substr(0, dash)), b = characterByStem(name.substr(dash + 1));
+  if (!a || !b) return std::nullopt;
+  std::ifstream in(std::string(SM_PAIRS_DIR) + "/" + name + ".json");
+  if (!in) throw std::runtime_error("no pairing file tests/pairs/" + name + ".json");
+  return preparePair(std::move(*a), std::move(*b), nlohmann::json::parse(in));
 }
 
 std::vector<uint8_t> bytesOf(const std::string& s) { return std::vector<uint8_t>(s.begin(), s.end()); }

@@ -33,6 +33,9 @@ struct PreparedPair {
   sm::SphereParameterization pa, pb;
 };
 PreparedPair prepareBuiltinPair(const std::string& a, const std::string& b, const std::string& pairsJson);
+/// A test pair of tests/pairs by its name ("deer-husky": A-B, each a built-in id or a corpus stem),
+/// made ready as prepareBuiltinPair does with its pairing file; nullopt when the corpus is absent.
+std::optional<PreparedPair> prepareTestPair(const std::string& name);
 
 struct TinyGltfOptions {
   bool skin = true;

@@ -248,10 +248,24 @@ Vec3f cornerNormalAt(const Mesh& from, const SurfacePoint& at) {
 Vec2f cornerUVAt(const Mesh& from, const SurfacePoint& at) { return blendAt(from.cornerUVs, at); }
 Vec4f cornerColorAt(const Mesh& from, const SurfacePoint& at) { return blendAt(from.cornerColors, at); }
 
+namespace {
+bool sameNormal(const Vec3f& n, const Vec3f& m) { return n.dot(m) >= 1 - 1e-6f; }
+}  // namespace
+
+bool flatShaded(const Mesh& m, int t) {
+  if (!m.hasNormals()) return false;
+  const Vec3f* n = &m.cornerNormals[3 * std::size_t(t)];
+  return sameNormal(n[0], n[1]) && sameNormal(n[0], n[2]);
+}
+
+bool sameCornerNormal(const Mesh& m, const SurfacePoint& x, const SurfacePoint& y) {
+  return !m.hasNormals() || sameNormal(cornerNormalAt(m, x), cornerNormalAt(m, y));
+}
+
 bool sameCornerAttributes(const Mesh& m, const SurfacePoint& x, const SurfacePoint& y) {
   if (m.triangleMaterial[x.triangle] != m.triangleMaterial[y.triangle]) return false;
   if (m.hasUVs() && (cornerUVAt(m, x) - cornerUVAt(m, y)).cwiseAbs().maxCoeff() > 1e-6f) return false;
-  if (m.hasNormals() && cornerNormalAt(m, x).dot(cornerNormalAt(m, y)) < 1 - 1e-6f) return false;
+  if (!sameCornerNormal(m, x, y) && !(flatShaded(m, x.triangle) && flatShaded(m, y.triangle))) return false;
   if (m.hasColors() && (cornerColorAt(m, x) - cornerColorAt(m, y)).cwiseAbs().maxCoeff() > 1e-6f) return false;
   return true;
 }
@@ -293,6 +307,18 @@ CommonSide commonSide(const CommonMesh& mesh, Side side, const SphereParameteriz
     if (from.hasColors()) m.cornerColors[c] = cornerColorAt(from, at);
     int& first = firstCorner[mesh.triangles[c / 3][c % 3]];
     if (first < 0) first = static_cast<int>(c);
+  }
+  // Flat-shaded triangles stay flat.
+  for (std::size_t t = 0; t < T && from.hasNormals(); ++t) {
+    const SurfacePoint* at = &corners[3 * t];
+    if (!flatShaded(from, at[0].triangle) || !flatShaded(from, at[1].triangle) || !flatShaded(from, at[2].triangle))
+      continue;
+    Vec3f* n = &m.cornerNormals[3 * t];
+    const Vec3f one = sameNormal(n[0], n[1]) || sameNormal(n[0], n[2]) ? n[0]
+                      : sameNormal(n[1], n[2])                         ? n[1]
+                      : (n[0] + n[1] + n[2]).norm() > 0                ? Vec3f((n[0] + n[1] + n[2]).normalized())
+                                                                       : n[0];
+    n[0] = n[1] = n[2] = one;
   }
   // Skin weights: the three rows blended, merged by joint.
   std::vector<std::pair<int, float>> row;

@@ -67,8 +67,11 @@ CommonMesh buildCommonMesh(const Alignment& alignment, const SphereParameterizat
 
 /// One side of the common mesh as that character's mesh: its bind positions; per corner the
 /// normal (re-normalized), UVs and colour interpolated in the character's triangle where the
-/// corner lies, and that triangle's material; per vertex the skin weights interpolated at its first
-/// corner (every influence kept, sorted by decreasing weight, summing to 1).
+/// corner lies, and that triangle's material (where all three corners of a common triangle lie
+/// in flat-shaded triangles, it stays flat: its corners take the normal that two of them share,
+/// else the mean of the three — a triangle the simplification made across a crease); per vertex
+/// the skin weights interpolated at its first corner (every influence kept, sorted by decreasing
+/// weight, summing to 1).
 struct CommonSide {
   Mesh mesh;
   SkinWeights skin;
@@ -84,8 +87,20 @@ Vec3f cornerNormalAt(const Mesh& from, const SurfacePoint& at);
 Vec2f cornerUVAt(const Mesh& from, const SurfacePoint& at);
 Vec4f cornerColorAt(const Mesh& from, const SurfacePoint& at);
 
+/// Whether triangle t of `m` is flat-shaded: its three corners carry one normal (as on every
+/// triangle of the Quaternius animals, and of a glTF mesh without normals). Cost: O(1).
+bool flatShaded(const Mesh& m, int t);
+
+/// Whether two corners at one point of `m` carry the same normal (or `m` has none). Cost: O(1).
+bool sameCornerNormal(const Mesh& m, const SurfacePoint& x, const SurfacePoint& y);
+
 /// Whether two corners at one point of `m` carry the same attributes as commonSide gives them
-/// (material, UVs, normal, colour): no seam between them there. Cost: O(1).
+/// (material, UVs, normal, colour): no seam between them there. Between two flat-shaded
+/// triangles the normal is the face's, so a change of it is a crease of the surface, which its
+/// positions carry, and no seam: on a flat-shaded character every edge would be one, and every
+/// vertex of the common mesh on an edge of it locked (alpaca↔horse: 3 029 of the simplified
+/// mesh's 7 181 vertices on seams of both sides; 48 844 seam vertices before the simplification,
+/// 3 912 without the creases). Cost: O(1).
 bool sameCornerAttributes(const Mesh& m, const SurfacePoint& x, const SurfacePoint& y);
 
 /// Per vertex of `mesh`: where its corners differ in attributes on a side, that side's bit — a seam

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <memory>
 #include <queue>
 
 #include "common/error.h"
@@ -51,11 +50,13 @@ struct Candidate {
 // One pass of collapses (cheapest first) and repair sweeps over `mesh`, then its compaction.
 // `locked`: the mesh's seam vertices (commonSeamVertices). `q`: per side, per vertex, the quadric
 // of the planes merged into it, carried to the compacted mesh's vertices. `diag`: the sides'
-// bounding-box diagonals. With `exact`, every collapse also keeps both sides within slideMaxError
-// (FoldSlider::keepsWithin).
+// bounding-box diagonals. A collapse is also checked against the surfaces (`exact`, within
+// slideMaxError: FoldSlider::keepsWithin) where u's triangles lie across a crease of a side, and
+// with `exactEverywhere` every one.
 void collapsePass(CommonMesh& mesh, const SphereParameterization& pa, const SphereParameterization& pb,
                   const std::vector<uint8_t>& locked, const Similarity& placement, const SimplifyOptions& options,
-                  const double diag[2], std::vector<Quadric> (&q)[2], FoldSlider* exact, SimplifyStats& st) {
+                  const double diag[2], std::vector<Quadric> (&q)[2], FoldSlider& exact, bool exactEverywhere,
+                  SimplifyStats& st) {
   const int V = static_cast<int>(mesh.positionA.size()), T = static_cast<int>(mesh.triangles.size());
   const std::vector<Vec3>* x[2] = {&mesh.positionA, &mesh.positionB};
   const double limit[2] = {std::pow(options.maxError * diag[0], 2), std::pow(options.maxError * diag[1], 2)};
@@ -160,6 +161,26 @@ void collapsePass(CommonMesh& mesh, const SphereParameterization& pa, const Sphe
     return !(was.norm() > tiny[s] && was.dot(is) < cosTurn * was.norm() * is.norm());
   };
 
+  // Whether u's triangles lie in flat-shaded triangles of more than one normal on a side: across a
+  // crease, where the quadrics do not bound what replaces them (a fan from v over the crease cuts
+  // it; deer↔husky's A side reached 0.331 % of its diagonal, against a bound of 0.2 %).
+  auto acrossCrease = [&](int u) {
+    for (int s = 0; s < 2; ++s) {
+      const Mesh& m = *surfaceOf[s];
+      const SurfacePoint* first = nullptr;
+      for (int t : around[u]) {
+        if (removed[t]) continue;
+        for (int k = 0; k < 3; ++k) {
+          const SurfacePoint& at = (*corners[s])[3 * t + k];
+          if (!flatShaded(m, at.triangle)) continue;
+          if (!first) first = &at;
+          else if (!sameCornerNormal(m, *first, at)) return true;
+        }
+      }
+    }
+    return false;
+  };
+
   // Collapses u into v if it keeps the mesh valid (see the top of the header) and, with
   // keepMorphUnfolded, leaves fewer triangles folding in the morph around u than before
   // (`gain`: strictly fewer). Returns whether it did.
@@ -188,7 +209,7 @@ void collapsePass(CommonMesh& mesh, const SphereParameterization& pa, const Sphe
       after.push_back(moved);
     }
     if (foldsAfter > foldsBefore - (gain ? 1 : 0)) return false;
-    if (exact) {
+    if (exactEverywhere || acrossCrease(u)) {
       aboutU.clear();
       for (int w : ringU)
         for (int t : around[w])
@@ -198,11 +219,12 @@ void collapsePass(CommonMesh& mesh, const SphereParameterization& pa, const Sphe
       others.clear();
       for (int t : aboutU) others.push_back(mesh.triangles[t]);
       for (int s = 0; s < 2; ++s)
-        if (!exact->keepsWithin(s, *x[s], before, after, others, bound[s])) return false;
+        if (!exact.keepsWithin(s, *x[s], before, after, others, bound[s])) return false;
     }
     // Collapse. u's corners take v's place on both sides, as v is in a triangle they shared; on a
     // side whose seam u is on, the one on their side of the seam (alongSeams: the seam splits u's
-    // triangles in two at u–v, each side's corners alike at u).
+    // triangles in two at u–v, each side's corners alike at u); elsewhere the one whose normal at u
+    // they share, if only one does (on a crease along u–v).
     int gone[2] = {-1, -1};  // the two triangles with edge u–v
     for (int t : around[u])
       if (!removed[t] && has(t, v)) gone[gone[0] < 0 ? 0 : 1] = t;
@@ -213,7 +235,10 @@ void collapsePass(CommonMesh& mesh, const SphereParameterization& pa, const Sphe
       const int c = cornerOf(t, u);
       for (int s = 0; s < 2; ++s) {
         auto& C = *corners[s];
-        const bool far = (locked[u] & seamOfSide(s)) && !sameCornerAttributes(*surfaceOf[s], C[c], C[cornerOf(gone[0], u)]);
+        const Mesh& m = *surfaceOf[s];
+        const SurfacePoint &at0 = C[cornerOf(gone[0], u)], &at1 = C[cornerOf(gone[1], u)];
+        const bool far = (locked[u] & seamOfSide(s)) ? !sameCornerAttributes(m, C[c], at0)
+                                                     : !sameCornerNormal(m, C[c], at0) && sameCornerNormal(m, C[c], at1);
         C[c] = C[cornerOf(gone[far ? 1 : 0], v)];
       }
       mesh.triangles[t][c % 3] = v;
@@ -306,8 +331,7 @@ SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization&
   // of the folds. From the second on, the collapses are checked against the surfaces as the slides
   // are: the slid triangles are off the overlay's planes, which the quadrics carried still are.
   const bool slides = options.keepMorphUnfolded && options.slideSweeps > 0;
-  std::unique_ptr<FoldSlider> slider;
-  if (slides) slider = std::make_unique<FoldSlider>(pa, pb);
+  FoldSlider slider(pa, pb);
   FoldSlideOptions slide;
   slide.maxError = options.slideMaxError;
   slide.maxNormalTurn = options.maxNormalTurn;
@@ -317,12 +341,12 @@ SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization&
   for (int round = 0; round < options.rounds; ++round) {
     const std::vector<uint8_t> seams = commonSeamVertices(mesh, pa.mesh, pb.mesh);
     if (round == 0) st.seamVertices = static_cast<int>(std::count_if(seams.begin(), seams.end(), [](uint8_t s) { return s != 0; }));
-    collapsePass(mesh, pa, pb, seams, placement, options, diag, q, round == 0 ? nullptr : slider.get(), st);
+    collapsePass(mesh, pa, pb, seams, placement, options, diag, q, slider, round > 0, st);
     ++st.rounds;
     if (progress && round == 0) progress(share);
     if (!slides) break;
     const double from = share, span = round == 0 ? 0.25 : 0.5 * (1 - share);
-    const FoldSlideStats s = slider->slide(mesh, placement, slide, [&](double f) {
+    const FoldSlideStats s = slider.slide(mesh, placement, slide, [&](double f) {
       if (progress) progress(from + span * f);
     });
     share = from + span;

@@ -10,15 +10,23 @@
 // bounding-box diagonal)². A collapse keeps v where it is on both sides, so every vertex left is
 // still a point of both characters.
 //
-// Kept: every seam of either side (where a vertex's corners differ in material, UVs or normal),
-// exactly as it was. A vertex on a seam goes only along it, into a neighbour on it, where on each
-// side whose seam it is on the seam runs straight through it between two neighbours and it is no
-// vertex of that side's mesh: it lies inside one of that mesh's edges, whose attributes are linear
-// along it, and the edge's ends stay. Most of the overlay's seam vertices are such, where the other
+// Kept: every seam of either side (where a vertex's corners differ in material, UVs or normal;
+// a crease between flat-shaded triangles is no seam, sameCornerAttributes), exactly as it was. A
+// vertex on a seam goes only along it, into a neighbour on it, where on each side whose seam it is
+// on the seam runs straight through it between two neighbours and it is no vertex of that side's
+// mesh: it lies inside one of that mesh's edges, whose attributes are linear along it, and the
+// edge's ends stay. Most of the overlay's seam vertices are such, where the other
 // side's edges cut a seam; keeping them all left the mesh two to seven times larger, in slivers
 // along the seams that folded in the morph (cesium_man↔biped, hierarchical: 41 120 triangles and
 // 54 most inverted, against 14 518 and 9). Also kept: the link condition (the mesh stays closed,
 // manifold, genus 0); no triangle turns by more than `maxNormalTurn` or degenerates on either side.
+// Where u's triangles lie across a crease of a side (in flat-shaded triangles of more than one
+// normal), the quadrics do not bound what replaces them: a fan from v over the crease can cut it
+// (deer↔husky's A side reached 0.331 % of its diagonal so). There the collapse is also checked
+// against the surfaces, as the slides are (FoldSlider::keepsWithin, within slideMaxError).
+// Crossing the creases of the flat-shaded Quaternius animals, simplified, hierarchical, most
+// inverted / triangles, with every crease a seam → now: alpaca↔horse 84 / 14 358 → 28 / 9 814,
+// deer↔husky 130 / 14 170 → 45 / 9 852.
 //
 // Folds (issue 6, item 5): a triangle folds when, somewhere along the bind-pose morph, it turns
 // against the blend of its two ends' normals (morph_metrics.h). Where the overlay is exact, that

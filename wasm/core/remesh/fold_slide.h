@@ -19,8 +19,9 @@
 // a fold margin m (morphFoldMargin) below τ = `margin`, so that a fold that no single move undoes
 // can still be worked loose. A place or a flip is allowed only if, on each side:
 //  - the surface there is reached from the vertex's own triangles without crossing a seam of that
-//    side, so the vertex's corners keep continuous attributes (material, UVs, normal, colour); no
-//    edge along a seam flips;
+//    side, so the vertex's corners keep continuous attributes (material, UVs, normal, colour;
+//    a crease between flat-shaded triangles is crossed, sameCornerAttributes); no edge along a
+//    seam flips;
 //  - no triangle it changes degenerates on that side or turns against the surface under its
 //    corners (their triangles' normals) by more than `maxNormalTurn`, or more than it already did;
 //  - that side stays within `maxError` of its bounding-box diagonal, as hausdorffDistance samples
