@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 #include <map>
 #include <numbers>
 #include <random>
@@ -289,8 +290,8 @@ TEST(CommonMesh, BuiltinBipedAndQuadrupedByRootsAndHeadsIsOneClosedMeshExactAtBo
     EXPECT_LE(sm::hausdorffDistance(*side, simple.triangles, mesh->positions, mesh->triangles),
               0.002 * sm::boundingBoxDiagonal(mesh->positions));
   // No collapse adds a triangle that folds in the morph, and the repair and the slides take some
-  // away: fewer fold than when the folds are not looked at (measured: 1 080 against 2 778; 59
-  // repair collapses, then in 3 rounds slides and flips 2 629 → 1 080).
+  // away: fewer fold than when the folds are not looked at (measured: 837 against 2 778; 62
+  // repair collapses, then in 3 rounds slides, flips and removals 2 629 → 837).
   auto folding = [&](const sm::CommonMesh& m) { return foldingTriangles(m, al.placement); };
   sm::CommonMesh blind = cm;
   sm::SimplifyOptions noFolds;
@@ -306,16 +307,30 @@ TEST(CommonMesh, BuiltinBipedAndQuadrupedByRootsAndHeadsIsOneClosedMeshExactAtBo
   EXPECT_GT(st.foldsRepaired, 0);
   // The slides along the surfaces (fold_slide.h) take folds away that no collapse or flip did,
   // and the rounds after the first take away more: each but the last at least minRoundGain of them.
-  EXPECT_EQ(st.slid.foldsAfter, foldsSeen);
+  // The pass of collapses after the last slides adds no fold (its repairs may take some away).
+  EXPECT_EQ(st.foldsAfter, foldsSeen);
+  EXPECT_LE(foldsSeen, st.slid.foldsAfter);
   EXPECT_LT(st.slid.foldsAfter, st.slid.foldsBefore);
+  EXPECT_GT(st.finalCollapses, 0);
   ASSERT_EQ(int(st.roundFolds.size()), st.rounds);
   ASSERT_GE(st.rounds, 2);
-  EXPECT_EQ(st.roundFolds.back(), foldsSeen);
+  EXPECT_EQ(st.roundFolds.back(), st.slid.foldsAfter);
   for (int r = 1; r + 1 < st.rounds; ++r)
     EXPECT_GE(st.roundFolds[r - 1] - st.roundFolds[r], sm::SimplifyOptions{}.minRoundGain * st.roundFolds[r - 1]);
   EXPECT_LT(st.roundFolds.back(), st.roundFolds.front());
   EXPECT_LT(foldsSeen, 0.95 * foldsBlind);
   EXPECT_LT(foldsSeen, folding(cm));
+  // The removals (fold_slide.h) take away folds that no slide or flip did: fewer fold than with
+  // slides and flips alone (measured: 837 against 1 080, by 375 removals).
+  sm::CommonMesh noRemovals = cm;
+  sm::SimplifyOptions slidesAlone;
+  slidesAlone.slideRemovals = false;
+  const sm::SimplifyStats aloneStats = sm::simplifyCommonMesh(noRemovals, pa, pb, al.placement, slidesAlone);
+  EXPECT_EQ(aloneStats.slid.removals, 0);
+  EXPECT_GT(st.slid.removals, 0);
+  std::printf("default pair simplified: %d removals; %d fold without them\n", st.slid.removals, folding(noRemovals));
+  EXPECT_LT(foldsSeen, folding(noRemovals));
+  EXPECT_TRUE(sm::commonMeshTopology(noRemovals).isSphere());
 }
 
 // The exactness check's distance: hand values of the closest point in each region of a triangle,
@@ -606,20 +621,13 @@ TEST(CommonMesh, ACreaseBetweenFlatShadedTrianglesIsNoSeamAndTheirPiecesStayFlat
   EXPECT_TRUE(smooth.mesh.cornerNormals[0].isApprox(roof.mesh.cornerNormals[0], 1e-6f));
 }
 
-// Options out of range are refused with an error naming the option, before any work.
-TEST(CommonSimplify, OptionsOutOfRangeNameTheOption) {
-  const std::pair<const char*, void (*)(sm::SimplifyOptions&)> cases[] = {
-      {"maxError", [](sm::SimplifyOptions& o) { o.maxError = 0; }},
-      {"maxNormalTurn", [](sm::SimplifyOptions& o) { o.maxNormalTurn = 4; }},
-      {"repairSweeps", [](sm::SimplifyOptions& o) { o.repairSweeps = -1; }},
-      {"slideSweeps", [](sm::SimplifyOptions& o) { o.slideSweeps = -1; }},
-      {"slideMaxError", [](sm::SimplifyOptions& o) { o.slideMaxError = 2 * o.maxError; }},
-      {"rounds", [](sm::SimplifyOptions& o) { o.rounds = 0; }},
-      {"minRoundGain", [](sm::SimplifyOptions& o) { o.minRoundGain = 0; }},
-  };
-  EXPECT_NO_THROW(sm::SimplifyOptions{}.validate());
+// Each option out of range (`cases`: its name, how to spoil it) is refused by validate() with an
+// error naming it; the defaults are accepted.
+template <class Options>
+void expectRefusedByName(std::initializer_list<std::pair<const char*, void (*)(Options&)>> cases) {
+  EXPECT_NO_THROW(Options{}.validate());
   for (const auto& [name, spoil] : cases) {
-    sm::SimplifyOptions options;
+    Options options;
     spoil(options);
     try {
       options.validate();
@@ -628,6 +636,30 @@ TEST(CommonSimplify, OptionsOutOfRangeNameTheOption) {
       EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
     }
   }
+}
+
+// Options out of range are refused with an error naming the option, before any work.
+TEST(CommonSimplify, OptionsOutOfRangeNameTheOption) {
+  expectRefusedByName<sm::SimplifyOptions>({
+      {"maxError", [](sm::SimplifyOptions& o) { o.maxError = 0; }},
+      {"maxNormalTurn", [](sm::SimplifyOptions& o) { o.maxNormalTurn = 4; }},
+      {"repairSweeps", [](sm::SimplifyOptions& o) { o.repairSweeps = -1; }},
+      {"slideSweeps", [](sm::SimplifyOptions& o) { o.slideSweeps = -1; }},
+      {"slideMaxError", [](sm::SimplifyOptions& o) { o.slideMaxError = 2 * o.maxError; }},
+      {"rounds", [](sm::SimplifyOptions& o) { o.rounds = 0; }},
+      {"minRoundGain", [](sm::SimplifyOptions& o) { o.minRoundGain = 0; }},
+  });
+}
+
+TEST(FoldSlide, OptionsOutOfRangeNameTheOption) {
+  expectRefusedByName<sm::FoldSlideOptions>({
+      {"maxError", [](sm::FoldSlideOptions& o) { o.maxError = 1; }},
+      {"maxNormalTurn", [](sm::FoldSlideOptions& o) { o.maxNormalTurn = 0; }},
+      {"margin", [](sm::FoldSlideOptions& o) { o.margin = 0; }},
+      {"directions", [](sm::FoldSlideOptions& o) { o.directions = 0; }},
+      {"sweeps", [](sm::FoldSlideOptions& o) { o.sweeps = -1; }},
+      {"removalRing", [](sm::FoldSlideOptions& o) { o.removalRing = 2; }},
+  });
 }
 
 // The simplification on a common mesh whose sides are two flat-faced cubes (B twice A's size):

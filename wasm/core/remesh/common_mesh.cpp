@@ -351,6 +351,35 @@ CommonSide commonSide(const CommonMesh& mesh, Side side, const SphereParameteriz
   return out;
 }
 
+std::vector<int> compactCommonMesh(CommonMesh& mesh, const std::vector<uint8_t>& removed) {
+  const std::size_t T = mesh.triangles.size();
+  std::vector<int> index(mesh.positionA.size(), -1);
+  CommonMesh out;
+  out.crossings = mesh.crossings;
+  out.flips = mesh.flips;
+  out.inverted = mesh.inverted;
+  out.seconds = mesh.seconds;
+  for (std::size_t t = 0; t < T; ++t) {
+    if (removed[t]) continue;
+    std::array<int, 3> tri;
+    for (int k = 0; k < 3; ++k) {
+      const int v = mesh.triangles[t][k];
+      if (index[v] < 0) {
+        index[v] = static_cast<int>(out.positionA.size());
+        out.positionA.push_back(mesh.positionA[v]);
+        out.positionB.push_back(mesh.positionB[v]);
+      }
+      tri[k] = index[v];
+      out.cornerA.push_back(mesh.cornerA[3 * t + k]);
+      out.cornerB.push_back(mesh.cornerB[3 * t + k]);
+    }
+    out.triangles.push_back(tri);
+    out.trianglePair.push_back(mesh.trianglePair[t]);
+  }
+  mesh = std::move(out);
+  return index;
+}
+
 TopologyReport commonMeshTopology(const CommonMesh& mesh) {
   return analyzeTopology(static_cast<int>(mesh.positionA.size()), mesh.triangles);
 }

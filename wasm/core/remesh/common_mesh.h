@@ -111,6 +111,11 @@ constexpr uint8_t kSeamOfA = 1, kSeamOfB = 2;
 constexpr uint8_t seamOfSide(int s) { return s == 0 ? kSeamOfA : kSeamOfB; }
 std::vector<uint8_t> commonSeamVertices(const CommonMesh& mesh, const Mesh& a, const Mesh& b);
 
+/// Drops the triangles marked in `removed` (one flag per triangle) and the vertices that no
+/// triangle left uses, keeping the order of the rest; returns per vertex its index after (−1:
+/// dropped). Cost: O(V + F).
+std::vector<int> compactCommonMesh(CommonMesh& mesh, const std::vector<uint8_t>& removed);
+
 /// The topology of the common mesh (one closed, manifold, genus-0 piece is expected).
 TopologyReport commonMeshTopology(const CommonMesh& mesh);
 

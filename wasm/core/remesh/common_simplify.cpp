@@ -40,6 +40,24 @@ double squaredDistances(const Quadric& q, const Vec3& x) {
   return std::max(0.0, h.dot(q * h));
 }
 
+// The morph's B side (morph_metrics.h): B's positions placed in A's frame.
+std::vector<Vec3> placed(const std::vector<Vec3>& b, const Similarity& placement) {
+  std::vector<Vec3> out;
+  out.reserve(b.size());
+  for (const Vec3& p : b) out.push_back(placement.apply(p));
+  return out;
+}
+
+// Each side's quadrics to the vertices of a compacted mesh (`index`: compactCommonMesh's, onto V).
+void carryQuadrics(std::vector<Quadric> (&q)[2], const std::vector<int>& index, int V) {
+  for (int s = 0; s < 2; ++s) {
+    std::vector<Quadric> kept(V);
+    for (std::size_t w = 0; w < index.size(); ++w)
+      if (index[w] >= 0) kept[index[w]] = q[s][w];
+    q[s] = std::move(kept);
+  }
+}
+
 struct Candidate {
   double cost;
   int u, v;          // collapse u into v
@@ -63,9 +81,7 @@ void collapsePass(CommonMesh& mesh, const SphereParameterization& pa, const Sphe
   const double tiny[2] = {1e-14 * diag[0] * diag[0], 1e-14 * diag[1] * diag[1]};
   const double cosTurn = std::cos(options.maxNormalTurn);
   // The morph's B side, for the folds (morph_metrics.h).
-  std::vector<Vec3> placedB;
-  placedB.reserve(V);
-  for (const Vec3& p : mesh.positionB) placedB.push_back(placement.apply(p));
+  const std::vector<Vec3> placedB = placed(mesh.positionB, placement);
   auto folds = [&](const std::array<int, 3>& t) {
     const auto& a = mesh.positionA;
     return options.keepMorphUnfolded &&
@@ -278,34 +294,9 @@ void collapsePass(CommonMesh& mesh, const SphereParameterization& pa, const Sphe
     if (repaired == 0) break;
   }
 
-  // Compact.
-  std::vector<int> index(V, -1);
-  std::vector<Quadric> kept[2];
-  CommonMesh out;
-  out.crossings = mesh.crossings;
-  out.flips = mesh.flips;
-  out.inverted = mesh.inverted;
-  for (int t = 0; t < T; ++t) {
-    if (removed[t]) continue;
-    std::array<int, 3> tri;
-    for (int k = 0; k < 3; ++k) {
-      int& i = index[mesh.triangles[t][k]];
-      if (i < 0) {
-        i = static_cast<int>(out.positionA.size());
-        out.positionA.push_back(mesh.positionA[mesh.triangles[t][k]]);
-        out.positionB.push_back(mesh.positionB[mesh.triangles[t][k]]);
-        for (int s = 0; s < 2; ++s) kept[s].push_back(q[s][mesh.triangles[t][k]]);
-      }
-      tri[k] = i;
-      out.cornerA.push_back(mesh.cornerA[3 * t + k]);
-      out.cornerB.push_back(mesh.cornerB[3 * t + k]);
-    }
-    out.triangles.push_back(tri);
-    out.trianglePair.push_back(mesh.trianglePair[t]);
-  }
-  out.seconds = mesh.seconds;
-  mesh = std::move(out);
-  for (int s = 0; s < 2; ++s) q[s] = std::move(kept[s]);
+  // Compact, the quadrics carried.
+  const std::vector<int> index = compactCommonMesh(mesh, removed);
+  carryQuadrics(q, index, static_cast<int>(mesh.positionA.size()));
 }
 
 }  // namespace
@@ -336,8 +327,10 @@ SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization&
   slide.maxError = options.slideMaxError;
   slide.maxNormalTurn = options.maxNormalTurn;
   slide.sweeps = options.slideSweeps;
+  slide.removals = options.slideRemovals;
   // Shares: the first round's collapses 0.5, its slides 0.5–0.75, each next round half what is left.
   double share = 0.5;
+  bool lastChanged = false;
   for (int round = 0; round < options.rounds; ++round) {
     const std::vector<uint8_t> seams = commonSeamVertices(mesh, pa.mesh, pb.mesh);
     if (round == 0) st.seamVertices = static_cast<int>(std::count_if(seams.begin(), seams.end(), [](uint8_t s) { return s != 0; }));
@@ -350,12 +343,25 @@ SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization&
       if (progress) progress(from + span * f);
     });
     share = from + span;
+    if (!s.keptVertex.empty()) carryQuadrics(q, s.keptVertex, static_cast<int>(mesh.positionA.size()));
     const int before = round == 0 ? s.foldsBefore : st.slid.foldsAfter;
     if (round == 0) st.slid.foldsBefore = s.foldsBefore;
     st.slid.foldsAfter = s.foldsAfter;
-    st.slid.slides += s.slides, st.slid.flips += s.flips, st.slid.seconds += s.seconds;
+    st.slid.slides += s.slides, st.slid.flips += s.flips, st.slid.removals += s.removals, st.slid.seconds += s.seconds;
     st.roundFolds.push_back(s.foldsAfter);
+    lastChanged = s.slides + s.flips + s.removals > 0;
     if (s.foldsAfter == 0 || before - s.foldsAfter < options.minRoundGain * before) break;
+  }
+  // What the last slides left removable (see the header).
+  if (lastChanged) {
+    const int was = static_cast<int>(mesh.triangles.size());
+    collapsePass(mesh, pa, pb, commonSeamVertices(mesh, pa.mesh, pb.mesh), placement, options, diag, q, slider, true, st);
+    st.finalCollapses = was - static_cast<int>(mesh.triangles.size());
+  }
+  if (options.keepMorphUnfolded) {
+    const std::vector<Vec3> placedB = placed(mesh.positionB, placement);
+    const auto& a = mesh.positionA;
+    for (const auto& [i, j, k] : mesh.triangles) st.foldsAfter += foldsInMorph(a[i], a[j], a[k], placedB[i], placedB[j], placedB[k]);
   }
   st.trianglesAfter = static_cast<int>(mesh.triangles.size());
   st.verticesAfter = static_cast<int>(mesh.positionA.size());

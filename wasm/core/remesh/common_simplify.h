@@ -54,6 +54,10 @@
 //  - the default pair (biped↔quadruped by Hips and Head) 782 → 693 (1 156, 1 078, 1 074), its
 //    slides 9.8 s → 17 s natively;
 //  - ε(½) down by up to .046 (fox↔husky .5016 → .4562); Hausdorff at most 0.175 % of the diagonal.
+// After the last round, if its slides changed the mesh, one more pass of collapses and repairs
+// (checked against the surfaces) takes away what they left removable: where the first round's
+// slides take every fold away, the rounds end there, and without it the mesh stays as the first
+// round's collapses left it (quadruped↔fox: 14 380 triangles, against 14 002 after the pass).
 #pragma once
 
 #include "pairing/placement.h"
@@ -79,6 +83,9 @@ struct SimplifyOptions {
   /// 76 → 20 / 68 → 26, fox↔husky 1 243 → 754 / 1 328 → 756; ε(½) up by at most 0.0014.
   int slideSweeps = 8;
   double slideMaxError = 0.0015;
+  /// With the slides: vertices of triangles that still fold are also tried removed
+  /// (FoldSlideOptions::removals).
+  bool slideRemovals = true;
   /// >= 1: at most this many rounds of collapses, repairs and slides, while the slides lower the
   /// folds. A slide moves the correspondence where no collapse undid a fold, and the collapses of
   /// the next round start from there.
@@ -98,6 +105,8 @@ struct SimplifyStats {
   FoldSlideStats slid;    // the slides and flips of every round (fold_slide.h): folds before the first, after the last
   int rounds = 0;
   std::vector<int> roundFolds;  // triangles folding after each round's slides
+  int finalCollapses = 0;       // triangles the pass after the last round took away
+  int foldsAfter = 0;           // triangles folding at the end (with keepMorphUnfolded)
   double seconds = 0;
 };
 

@@ -21,6 +21,7 @@ void FoldSlideOptions::validate() const {
   if (!(margin > 0 && margin <= 1)) throw InputError("fold slide margin must be in (0, 1]");
   if (directions < 1) throw InputError("fold slide directions must be >= 1");
   if (sweeps < 0) throw InputError("fold slide sweeps must be >= 0");
+  if (removalRing < 3) throw InputError("fold slide removalRing must be >= 3");
 }
 
 namespace {
@@ -424,6 +425,128 @@ FoldSlideStats FoldSlider::slide(CommonMesh& mesh, const Similarity& placement, 
     return true;
   };
 
+  // Removes v and triangulates its ring anew (see the header); returns whether it did. The dead
+  // triangles (two per removal) leave the mesh at the end.
+  std::vector<uint8_t> dead(T, 0);
+  std::vector<int> ring, star;             // v's ring in order; star[i]: v's corner in (v, ring[i], ring[i + 1])
+  std::vector<SurfacePoint> ringAt[2];     // per side, each ring vertex's corner in the star
+  std::vector<double> cost;                // cost[i·k + j]: the least of the triangulations of ring i … j
+  std::vector<int> split;                  // and the apex of its triangle on i–j
+  std::vector<std::array<int, 3>> apexes;  // the new triangles, as ring positions
+  std::vector<std::pair<int, int>> todo;
+  std::vector<Triangle> star3, fresh;
+  // A fold outweighs the penalty of any ring: (τ − m)² ≤ 4 per triangle.
+  const double kNever = 1e30, kPerFold = 1e6;
+  auto removeVertex = [&](int v) {
+    const int k = static_cast<int>(around[v].size());
+    if (seam[v] || k < 3 || k > options.removalRing) return false;
+    // The ring, walked from each triangle (v, a, b) to the one starting at b.
+    ring.clear(), star.clear();
+    int c = around[v][0];
+    for (int n = 0; n < k; ++n) {
+      if (mesh.trianglePair[c / 3] != mesh.trianglePair[around[v][0] / 3]) return false;
+      const auto& tri = mesh.triangles[c / 3];
+      ring.push_back(tri[(c % 3 + 1) % 3]);
+      star.push_back(c);
+      const int b = tri[(c % 3 + 2) % 3];
+      const auto it = std::find_if(around[v].begin(), around[v].end(),
+                                   [&](int c2) { return mesh.triangles[c2 / 3][(c2 % 3 + 1) % 3] == b; });
+      if (it == around[v].end()) return false;
+      c = *it;
+    }
+    if (c != around[v][0]) return false;
+    for (int i = 0; i < k; ++i)
+      for (int j = i + 1; j < k; ++j)
+        if (ring[i] == ring[j]) return false;
+    // Each ring vertex's corner on each side: alike in the two star triangles it is in.
+    double worst[2] = {1, 1};
+    for (int side = 0; side < 2; ++side) {
+      const auto& C = *corners[side];
+      ringAt[side].clear();
+      for (int i = 0; i < k; ++i) {
+        const int here = star[i], before = star[(i + k - 1) % k];
+        const SurfacePoint& at = C[here - here % 3 + (here % 3 + 1) % 3];
+        if (!sameCornerAttributes(surface[side].mesh, at, C[before - before % 3 + (before % 3 + 2) % 3])) return false;
+        ringAt[side].push_back(at);
+        const SurfacePoint* at3[3] = {&C[here - here % 3], &C[here - here % 3 + 1], &C[here - here % 3 + 2]};
+        worst[side] = std::min(worst[side], leastCosine(side, mesh.triangles[here / 3], at3));
+      }
+    }
+    // Whether the chord i–j is an edge already (outside the star: ring neighbours are joined in it).
+    auto joined = [&](int i, int j) {
+      if (j - i == 1 || (i == 0 && j == k - 1)) return false;
+      for (int c2 : around[ring[i]])
+        if (std::find(mesh.triangles[c2 / 3].begin(), mesh.triangles[c2 / 3].end(), ring[j]) != mesh.triangles[c2 / 3].end())
+          return true;
+      return false;
+    };
+    auto triangleCost = [&](int i, int m, int j) {
+      const Triangle t = {ring[i], ring[m], ring[j]};
+      for (int side = 0; side < 2; ++side) {
+        const SurfacePoint* at3[3] = {&ringAt[side][i], &ringAt[side][m], &ringAt[side][j]};
+        if (leastCosine(side, t, at3) < std::min(cosTurn, worst[side])) return kNever;
+      }
+      Score sc;
+      add(sc, t);
+      return kPerFold * sc.folds + sc.penalty;
+    };
+    cost.assign(k * k, 0);
+    split.assign(k * k, -1);
+    for (int length = 2; length < k; ++length)
+      for (int i = 0; i + length < k; ++i) {
+        const int j = i + length;
+        double& best = cost[i * k + j];
+        best = kNever;
+        if (joined(i, j)) continue;
+        for (int m = i + 1; m < j; ++m) {
+          const double sides = cost[i * k + m] + cost[m * k + j];
+          if (sides >= kNever) continue;
+          if (const double c2 = sides + triangleCost(i, m, j); c2 < best) best = c2, split[i * k + j] = m;
+        }
+      }
+    if (!(cost[k - 1] < kNever)) return false;
+    apexes.clear(), fresh.clear();
+    todo.assign(1, {0, k - 1});
+    while (!todo.empty()) {
+      const auto [i, j] = todo.back();
+      todo.pop_back();
+      if (j - i < 2) continue;
+      const int m = split[i * k + j];
+      apexes.push_back({i, m, j});
+      fresh.push_back({ring[i], ring[m], ring[j]});
+      todo.push_back({i, m}), todo.push_back({m, j});
+    }
+    Score was, is;
+    star3.clear();
+    for (int c2 : star) add(was, mesh.triangles[c2 / 3]), star3.push_back(mesh.triangles[c2 / 3]);
+    for (const Triangle& t : fresh) add(is, t);
+    if (!is.beats(was)) return false;
+    collectNeighbourhood({v});
+    others.clear();
+    for (int o : neighbourhood)
+      if (std::find(mesh.triangles[o].begin(), mesh.triangles[o].end(), v) == mesh.triangles[o].end()) others.push_back(mesh.triangles[o]);
+    for (int side = 0; side < 2; ++side)
+      if (!surface[side].keepsWithin(*x[side], star3, fresh, others, bound[side])) return false;
+    // The star's first k − 2 triangles become the new ones; the last two die.
+    auto inStar = [&](int t) { return std::any_of(star.begin(), star.end(), [&](int c2) { return c2 / 3 == t; }); };
+    for (int w : ring) std::erase_if(around[w], [&](int c2) { return inStar(c2 / 3); });
+    for (int n = 0; n < k; ++n) {
+      const int t = star[n] / 3;
+      if (n + 2 >= k) {
+        dead[t] = 1;
+        continue;
+      }
+      mesh.triangles[t] = fresh[n];
+      for (int i = 0; i < 3; ++i) {
+        mesh.cornerA[3 * t + i] = ringAt[0][apexes[n][i]];
+        mesh.cornerB[3 * t + i] = ringAt[1][apexes[n][i]];
+        around[fresh[n][i]].push_back(3 * t + i);
+      }
+    }
+    around[v].clear();
+    return true;
+  };
+
   // A vertex's slide depends only on its triangles: one that failed is tried again only after one
   // of them changed (`touched` after `failed`, on one clock).
   std::vector<long> failed(V, -1), touched(V, 0);
@@ -440,7 +563,7 @@ FoldSlideStats FoldSlider::slide(CommonMesh& mesh, const Similarity& placement, 
   for (int sweep = 0; sweep <= options.sweeps; ++sweep) {
     folding.clear();
     for (int t = 0; t < T; ++t)
-      if (folds(t)) folding.push_back(t);
+      if (!dead[t] && folds(t)) folding.push_back(t);
     if (sweep == 0) st.foldsBefore = static_cast<int>(folding.size());
     st.foldsAfter = static_cast<int>(folding.size());
     if (sweep == options.sweeps || folding.empty()) break;
@@ -448,18 +571,25 @@ FoldSlideStats FoldSlider::slide(CommonMesh& mesh, const Similarity& placement, 
     for (std::size_t n = 0; n < folding.size(); ++n) {
       const int t = folding[n];
       if (progress && n % 256 == 0) progress((sweep + double(n) / double(folding.size())) / options.sweeps);
-      for (int k = 0; k < 3 && folds(t); ++k) {
+      for (int k = 0; k < 3 && !dead[t] && folds(t); ++k) {
         const int v = mesh.triangles[t][k];
         // Locked on both sides, or nothing about it changed since it last failed.
         if (seam[v] == (kSeamOfA | kSeamOfB) || failed[v] > touched[v]) continue;
         if (slide(v)) ++st.slides, ++changed, touch({v});
         else failed[v] = ++clock;
       }
-      for (int k = 0; k < 3 && folds(t); ++k)
+      for (int k = 0; k < 3 && !dead[t] && folds(t); ++k)
         if (const auto was = mesh.triangles[t]; flip(t, k)) ++st.flips, ++changed, touch({was[0], was[1], was[2], mesh.triangles[t][1]});
+      for (int k = 0; options.removals && k < 3 && !dead[t] && folds(t); ++k) {
+        if (removeVertex(mesh.triangles[t][k])) {
+          ++st.removals, ++changed;
+          for (int w : ring) touch({w});  // the removed vertex's ring
+        }
+      }
     }
     if (changed == 0) break;
   }
+  if (st.removals > 0) st.keptVertex = compactCommonMesh(mesh, dead);
   st.seconds = watch.seconds();
   return st;
 }

@@ -1,5 +1,6 @@
 // The last repair of the simplified common mesh's folds (issue 6, item 5): a vertex of a triangle
-// that still folds slides along one side's surface, or one of its edges flips.
+// that still folds slides along one side's surface, or one of its edges flips, or a vertex of it
+// goes and its ring is triangulated anew.
 //
 // Collapses and flips (common_simplify.h) only choose which samples of the overlay's
 // correspondence the mesh keeps; where every choice folds, the correspondence itself has to change
@@ -33,8 +34,21 @@
 //    lie between these. fox↔husky's B side, simplified: 0.189 % with the figure's samples here,
 //    0.138 % with the grid, against a bound of 0.15 %.
 //
+// Where neither took the triangle's fold away, each of its vertices v is tried removed: the ring
+// of v (on no seam of either side, inside one sphere's triangles, at most `removalRing` vertices)
+// is triangulated anew, the best way by the same measure (folds, then the penalty, summed over the
+// new triangles: a least-cost triangulation of the ring polygon by dynamic programming, O(k³)),
+// with each new triangle allowed as a slide's is on both sides, its corners those of the ring's
+// vertices in v's triangles, no new edge an edge already, and taken if it beats v's triangles and
+// keeps both sides within the bound. No place of v might unfold its triangles: where the
+// correspondence twists about v, every place that undoes the fold in the morph turns one of them
+// against the surface on one side (measured at the slides' plateau: 85 of alpaca↔horse's 92
+// vertices whose folds some move lowered), but the ring alone may not twist. Simplified,
+// hierarchical, most inverted without → with removals: the default pair 693 → 547,
+// alpaca↔horse 28 → 19, deer↔husky 45 → 40, fox↔husky 52 → 39.
+//
 // Invariants: the mesh stays closed, manifold and genus 0 (a flip only where the new diagonal is
-// not an edge already); every vertex stays a point of both characters, at its corners'
+// not an edge already, a removal only where no new edge is); every vertex stays a point of both characters, at its corners'
 // SurfacePoints of each side; both sides stay within the bound at every sample that was within it.
 #pragma once
 
@@ -56,6 +70,11 @@ struct FoldSlideOptions {
   /// the other and seam vertices went along straight seams: now 8 leave 1 148 in 9.7 s).
   int directions = 8;
   int sweeps = 8;              // >= 0: each visits the vertices of the triangles folding at its start
+  /// Where neither a slide nor a flip took a triangle's fold away, each of its vertices is tried
+  /// removed, its ring triangulated anew (see above), if the ring has at most `removalRing`
+  /// vertices (>= 3; the search costs O(k³)).
+  bool removals = true;
+  int removalRing = 10;
   /// Throws InputError naming the first option out of range.
   void validate() const;
 };
@@ -63,6 +82,9 @@ struct FoldSlideOptions {
 struct FoldSlideStats {
   int foldsBefore = 0, foldsAfter = 0;  // triangles folding somewhere in the morph
   int slides = 0, flips = 0;            // vertex moves and edge flips taken
+  int removals = 0;                     // vertices removed
+  /// Per vertex of the mesh as it came, its index after (−1: removed); empty if none was removed.
+  std::vector<int> keptVertex;
   double seconds = 0;
 };
 

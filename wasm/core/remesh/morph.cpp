@@ -69,9 +69,11 @@ nlohmann::json morphToJson(const Morph& m, const Alignment& alignment) {
                      {"vertices_before", s.verticesBefore},   {"vertices_after", s.verticesAfter},
                      {"seam_vertices", s.seamVertices},       {"folds_repaired", s.foldsRepaired},
                      {"seconds", s.seconds},              {"rounds", s.rounds},
-                     {"round_folds", s.roundFolds},
+                     {"round_folds", s.roundFolds},           {"final_collapses", s.finalCollapses},
+                     {"folds_after", s.foldsAfter},
                      {"slide", {{"folds_before", s.slid.foldsBefore}, {"folds_after", s.slid.foldsAfter},
-                                {"slides", s.slid.slides}, {"flips", s.slid.flips}, {"seconds", s.slid.seconds}}}};
+                                {"slides", s.slid.slides}, {"flips", s.slid.flips}, {"removals", s.slid.removals},
+                                {"seconds", s.slid.seconds}}}};
   }
   j["major_spheres"] = alignment.pairs.size();
   nlohmann::json relax = nlohmann::json::array();
