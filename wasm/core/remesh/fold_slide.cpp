@@ -246,6 +246,12 @@ FoldSlideStats FoldSlider::slide(CommonMesh& mesh, const Similarity& placement, 
     for (int k = 0; k < 3; ++k) least = std::min(least, n.dot(surface[s].unitNormal(at[k]->triangle)) / length);
     return least;
   };
+  // leastCosine of triangle t at its own corners on side s.
+  auto cosineAsItIs = [&](int s, int t) {
+    const auto& C = *corners[s];
+    const SurfacePoint* at[3] = {&C[3 * t], &C[3 * t + 1], &C[3 * t + 2]};
+    return leastCosine(s, mesh.triangles[t], at);
+  };
   auto distanceToStar = [&](int s, int v, const Vec3& p) {
     double least = INFINITY;
     for (int c : around[v]) least = std::min(least, distanceToTriangles(*x[s], {&mesh.triangles[c / 3], 1}, p));
@@ -314,11 +320,7 @@ FoldSlideStats FoldSlider::slide(CommonMesh& mesh, const Similarity& placement, 
       std::erase_if(neighbourhood, [&](int t) { return std::find(mesh.triangles[t].begin(), mesh.triangles[t].end(), v) != mesh.triangles[t].end(); });
       std::erase_if(covered, [&](const Vec3& w) { return neighbourhoodCovers(s, w); });
       cosNow.clear();
-      for (int c : around[v]) {
-        const auto& C = *corners[s];
-        const SurfacePoint* at[3] = {&C[c - c % 3], &C[c - c % 3 + 1], &C[c - c % 3 + 2]};
-        cosNow.push_back(leastCosine(s, mesh.triangles[c / 3], at));
-      }
+      for (int c : around[v]) cosNow.push_back(cosineAsItIs(s, c / 3));
       const Vec3 e1 = n.unitOrthogonal(), e2 = n.cross(e1);
       for (int ring = 0; ring < 10; ++ring)
         for (int d = 0; d < options.directions; ++d) {
@@ -468,8 +470,7 @@ FoldSlideStats FoldSlider::slide(CommonMesh& mesh, const Similarity& placement, 
         const SurfacePoint& at = C[here - here % 3 + (here % 3 + 1) % 3];
         if (!sameCornerAttributes(surface[side].mesh, at, C[before - before % 3 + (before % 3 + 2) % 3])) return false;
         ringAt[side].push_back(at);
-        const SurfacePoint* at3[3] = {&C[here - here % 3], &C[here - here % 3 + 1], &C[here - here % 3 + 2]};
-        worst[side] = std::min(worst[side], leastCosine(side, mesh.triangles[here / 3], at3));
+        worst[side] = std::min(worst[side], cosineAsItIs(side, here / 3));
       }
     }
     // Whether the chord i–j is an edge already (outside the star: ring neighbours are joined in it).
