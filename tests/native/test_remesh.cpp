@@ -11,6 +11,7 @@
 #include <set>
 
 #include "align/hierarchical_alignment.h"
+#include "builtin/planar_uv_atlas.h"
 #include "mesh/predicates.h"
 #include "mesh/surface_distance.h"
 #include "mesh/topology.h"
@@ -290,8 +291,8 @@ TEST(CommonMesh, BuiltinBipedAndQuadrupedByRootsAndHeadsIsOneClosedMeshExactAtBo
     EXPECT_LE(sm::hausdorffDistance(*side, simple.triangles, mesh->positions, mesh->triangles),
               0.002 * sm::boundingBoxDiagonal(mesh->positions));
   // No collapse adds a triangle that folds in the morph, and the repair and the slides take some
-  // away: fewer fold than when the folds are not looked at (measured: 837 against 2 778; 62
-  // repair collapses, then in 3 rounds slides, flips and removals 2 629 → 837).
+  // away: fewer fold than when the folds are not looked at (measured: 785 against 2 778; 58
+  // repair collapses, then in 3 rounds slides, flips and removals 2 629 → 785).
   auto folding = [&](const sm::CommonMesh& m) { return foldingTriangles(m, al.placement); };
   sm::CommonMesh blind = cm;
   sm::SimplifyOptions noFolds;
@@ -321,16 +322,50 @@ TEST(CommonMesh, BuiltinBipedAndQuadrupedByRootsAndHeadsIsOneClosedMeshExactAtBo
   EXPECT_LT(foldsSeen, 0.95 * foldsBlind);
   EXPECT_LT(foldsSeen, folding(cm));
   // The removals (fold_slide.h) take away folds that no slide or flip did: fewer fold than with
-  // slides and flips alone (measured: 837 against 1 080, by 375 removals).
-  sm::CommonMesh noRemovals = cm;
-  sm::SimplifyOptions slidesAlone;
-  slidesAlone.slideRemovals = false;
-  const sm::SimplifyStats aloneStats = sm::simplifyCommonMesh(noRemovals, pa, pb, al.placement, slidesAlone);
+  // slides and flips alone (measured, before the removals on seams: 837 against 1 080, by 375 removals).
+  // The common mesh simplified with the removals cut down by `without`.
+  auto simplifiedWithout = [&](bool sm::SimplifyOptions::*without) {
+    std::pair<sm::CommonMesh, sm::SimplifyStats> out{cm, {}};
+    sm::SimplifyOptions options;
+    options.*without = false;
+    out.second = sm::simplifyCommonMesh(out.first, pa, pb, al.placement, options);
+    return out;
+  };
+  const auto [noRemovals, aloneStats] = simplifiedWithout(&sm::SimplifyOptions::slideRemovals);
   EXPECT_EQ(aloneStats.slid.removals, 0);
   EXPECT_GT(st.slid.removals, 0);
   std::printf("default pair simplified: %d removals; %d fold without them\n", st.slid.removals, folding(noRemovals));
   EXPECT_LT(foldsSeen, folding(noRemovals));
   EXPECT_TRUE(sm::commonMeshTopology(noRemovals).isSphere());
+  // Most corners of the folding triangles lie on the built-ins' UV seams: removals of vertices on
+  // a straight seam take away more (measured: 785 against 837 without them, by 478 removals, 95 of
+  // them on seams).
+  const auto [offSeams, offSeamStats] = simplifiedWithout(&sm::SimplifyOptions::slideSeamRemovals);
+  EXPECT_EQ(offSeamStats.slid.seamRemovals, 0);
+  EXPECT_GT(offSeamStats.slid.removals, 0);
+  EXPECT_GT(st.slid.seamRemovals, 0);
+  std::printf("default pair simplified: %d removals on seams; %d fold without them\n", st.slid.seamRemovals, folding(offSeams));
+  EXPECT_LT(foldsSeen, folding(offSeams));
+  // The seams stay where they were: every triangle's corners lie, on each side, in one cell of
+  // the built-ins' UV atlas (planar_uv_atlas.h), as each triangle of the overlay does.
+  auto mixingCells = [&](const sm::CommonMesh& m) {
+    int mixed = 0;
+    for (std::size_t t = 0; t < m.triangles.size(); ++t)
+      for (const auto& [corners, mesh] : {std::pair{&m.cornerA, &pa.mesh}, std::pair{&m.cornerB, &pb.mesh}}) {
+        sm::builtin::AtlasCell cell[3];
+        for (int k = 0; k < 3; ++k) {
+          const sm::Vec2f uv = sm::cornerUVAt(*mesh, (*corners)[3 * t + k]);
+          double s, tt;  // (a corner at the character's extreme may round into the gutter: its cell is still found)
+          sm::builtin::atlasCellAt(uv.x(), uv.y(), cell[k], s, tt);
+        }
+        mixed += cell[0] != cell[1] || cell[0] != cell[2];
+      }
+    return mixed;
+  };
+  EXPECT_EQ(mixingCells(cm), 0);
+  EXPECT_EQ(mixingCells(simple), 0);
+  EXPECT_LT(folding(offSeams), folding(noRemovals));
+  EXPECT_TRUE(sm::commonMeshTopology(offSeams).isSphere());
 }
 
 // The exactness check's distance: hand values of the closest point in each region of a triangle,

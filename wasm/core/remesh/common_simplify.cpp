@@ -328,6 +328,7 @@ SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization&
   slide.maxNormalTurn = options.maxNormalTurn;
   slide.sweeps = options.slideSweeps;
   slide.removals = options.slideRemovals;
+  slide.seamRemovals = options.slideSeamRemovals;
   // Shares: the first round's collapses 0.5, its slides 0.5–0.75, each next round half what is left.
   double share = 0.5;
   bool lastChanged = false;
@@ -347,7 +348,8 @@ SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization&
     const int before = round == 0 ? s.foldsBefore : st.slid.foldsAfter;
     if (round == 0) st.slid.foldsBefore = s.foldsBefore;
     st.slid.foldsAfter = s.foldsAfter;
-    st.slid.slides += s.slides, st.slid.flips += s.flips, st.slid.removals += s.removals, st.slid.seconds += s.seconds;
+    st.slid.slides += s.slides, st.slid.flips += s.flips, st.slid.removals += s.removals,
+    st.slid.seamRemovals += s.seamRemovals, st.slid.seconds += s.seconds;
     st.roundFolds.push_back(s.foldsAfter);
     lastChanged = s.slides + s.flips + s.removals > 0;
     if (s.foldsAfter == 0 || before - s.foldsAfter < options.minRoundGain * before) break;

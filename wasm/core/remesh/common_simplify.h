@@ -86,6 +86,8 @@ struct SimplifyOptions {
   /// With the slides: vertices of triangles that still fold are also tried removed
   /// (FoldSlideOptions::removals).
   bool slideRemovals = true;
+  /// And of those on a straight seam (FoldSlideOptions::seamRemovals).
+  bool slideSeamRemovals = true;
   /// >= 1: at most this many rounds of collapses, repairs and slides, while the slides lower the
   /// folds. A slide moves the correspondence where no collapse undid a fold, and the collapses of
   /// the next round start from there.

@@ -431,17 +431,48 @@ FoldSlideStats FoldSlider::slide(CommonMesh& mesh, const Similarity& placement, 
   // triangles (two per removal) leave the mesh at the end.
   std::vector<uint8_t> dead(T, 0);
   std::vector<int> ring, star;             // v's ring in order; star[i]: v's corner in (v, ring[i], ring[i + 1])
-  std::vector<SurfacePoint> ringAt[2];     // per side, each ring vertex's corner in the star
-  std::vector<double> cost;                // cost[i·k + j]: the least of the triangulations of ring i … j
+  /// Per side and sheet, each ring vertex's corner in the star. Sheet 0 is the star's triangles
+  /// from ring position `cut[0]` to `cut[1]`, sheet 1 the rest; without a seam at v both are alike.
+  std::vector<SurfacePoint> ringAt[2][2];
+  int cut[2] = {0, 0};
+  std::vector<double> cost;                // cost[i·n + j]: the least of the triangulations of poly i … j
   std::vector<int> split;                  // and the apex of its triangle on i–j
-  std::vector<std::array<int, 3>> apexes;  // the new triangles, as ring positions
+  std::vector<int> poly;                   // a polygon of ring positions
+  std::vector<std::array<SurfacePoint, 6>> freshAt;  // per new triangle, its corners on A, then B
   std::vector<std::pair<int, int>> todo;
   std::vector<Triangle> star3, fresh;
   // A fold outweighs the penalty of any ring: (τ − m)² ≤ 4 per triangle.
   const double kNever = 1e30, kPerFold = 1e6;
+  // The star's corner 3t + k after corner c in its triangle.
+  auto nextCorner = [](int c, int by) { return c - c % 3 + (c % 3 + by) % 3; };
+  // Where v is on a seam of side s: whether the seam runs straight through v, between two ring
+  // vertices p = ring[a] and q = ring[b] (a < b), as the collapse's alongSeams asks: the corners
+  // differ across v–p and v–q at both ends and alike across every other edge at v, v is no vertex
+  // of that side's mesh and lies on the straight segment p–q. Then v, p and q lie on one edge of
+  // that mesh, so the chord p–q carries the seam and its attributes exactly.
+  auto straightSeam = [&](int s, int v, int& a, int& b) {
+    const auto& C = *corners[s];
+    const Mesh& m = surface[s].mesh;
+    const int k = static_cast<int>(ring.size());
+    int found = 0, at[2] = {-1, -1};
+    for (int i = 0; i < k; ++i) {
+      const int here = star[i], before = star[(i + k - 1) % k];  // the triangles on edge v–ring[i]
+      if (!(C[here].weights.maxCoeff() < 1 - 1e-9)) return false;
+      const bool sameAtV = sameCornerAttributes(m, C[here], C[before]);
+      const bool sameAtW = sameCornerAttributes(m, C[nextCorner(here, 1)], C[nextCorner(before, 2)]);
+      if (sameAtV && sameAtW) continue;
+      if (sameAtV || sameAtW || found == 2) return false;
+      at[found++] = i;
+    }
+    if (found != 2) return false;
+    a = at[0], b = at[1];
+    const auto& X = *x[s];
+    const Vec3 d = X[ring[b]] - X[ring[a]], e = X[v] - X[ring[a]];
+    return e.cross(d).norm() <= 1e-9 * d.squaredNorm() && e.dot(d) > 0 && e.dot(d) < d.squaredNorm();
+  };
   auto removeVertex = [&](int v) {
     const int k = static_cast<int>(around[v].size());
-    if (seam[v] || k < 3 || k > options.removalRing) return false;
+    if (k < 3 || k > options.removalRing) return false;
     // The ring, walked from each triangle (v, a, b) to the one starting at b.
     ring.clear(), star.clear();
     int c = around[v][0];
@@ -460,62 +491,103 @@ FoldSlideStats FoldSlider::slide(CommonMesh& mesh, const Similarity& placement, 
     for (int i = 0; i < k; ++i)
       for (int j = i + 1; j < k; ++j)
         if (ring[i] == ring[j]) return false;
-    // Each ring vertex's corner on each side: alike in the two star triangles it is in.
+    // On a seam, the chord it runs along cuts the ring in two; on both sides' seams, the same one.
+    cut[0] = cut[1] = -1;
+    for (int side = 0; side < 2; ++side) {
+      if (!(seam[v] & seamOfSide(side))) continue;
+      int a = -1, b = -1;
+      if (!straightSeam(side, v, a, b) || (cut[0] >= 0 && (a != cut[0] || b != cut[1]))) return false;
+      cut[0] = a, cut[1] = b;
+    }
+    const bool seamed = cut[0] >= 0;
+    if (seamed && !options.seamRemovals) return false;
+    // Each ring vertex's corner on each side and sheet: alike in the two star triangles it is in,
+    // but at the chord's ends on a seamed side, where each sheet keeps its own.
+    auto inSheet0 = [&](int i) { return seamed && i >= cut[0] && i < cut[1]; };  // star triangle i
     double worst[2] = {1, 1};
     for (int side = 0; side < 2; ++side) {
       const auto& C = *corners[side];
-      ringAt[side].clear();
+      for (auto& r : ringAt[side]) r.assign(k, SurfacePoint{});
       for (int i = 0; i < k; ++i) {
         const int here = star[i], before = star[(i + k - 1) % k];
-        const SurfacePoint& at = C[here - here % 3 + (here % 3 + 1) % 3];
-        if (!sameCornerAttributes(surface[side].mesh, at, C[before - before % 3 + (before % 3 + 2) % 3])) return false;
-        ringAt[side].push_back(at);
+        const SurfacePoint &at = C[nextCorner(here, 1)], &prior = C[nextCorner(before, 2)];
+        const bool end = seamed && (i == cut[0] || i == cut[1]) && (seam[v] & seamOfSide(side));
+        if (!end && !sameCornerAttributes(surface[side].mesh, at, prior)) return false;
+        // At the chord's ends, star triangle i is in one sheet and i − 1 in the other.
+        const int sheetHere = inSheet0(i) ? 0 : 1, sheetBefore = inSheet0((i + k - 1) % k) ? 0 : 1;
+        ringAt[side][sheetHere][i] = at;
+        ringAt[side][sheetBefore][i] = end ? prior : at;
         worst[side] = std::min(worst[side], cosineAsItIs(side, here / 3));
       }
     }
     // Whether the chord i–j is an edge already (outside the star: ring neighbours are joined in it).
     auto joined = [&](int i, int j) {
+      if (i > j) std::swap(i, j);
       if (j - i == 1 || (i == 0 && j == k - 1)) return false;
       for (int c2 : around[ring[i]])
         if (std::find(mesh.triangles[c2 / 3].begin(), mesh.triangles[c2 / 3].end(), ring[j]) != mesh.triangles[c2 / 3].end())
           return true;
       return false;
     };
-    auto triangleCost = [&](int i, int m, int j) {
+    auto triangleCost = [&](int sheet, int i, int m, int j) {
       const Triangle t = {ring[i], ring[m], ring[j]};
       for (int side = 0; side < 2; ++side) {
-        const SurfacePoint* at3[3] = {&ringAt[side][i], &ringAt[side][m], &ringAt[side][j]};
+        const auto& R = ringAt[side][sheet];
+        const SurfacePoint* at3[3] = {&R[i], &R[m], &R[j]};
         if (leastCosine(side, t, at3) < std::min(cosTurn, worst[side])) return kNever;
       }
       Score sc;
       add(sc, t);
       return kPerFold * sc.folds + sc.penalty;
     };
-    cost.assign(k * k, 0);
-    split.assign(k * k, -1);
-    for (int length = 2; length < k; ++length)
-      for (int i = 0; i + length < k; ++i) {
-        const int j = i + length;
-        double& best = cost[i * k + j];
-        best = kNever;
-        if (joined(i, j)) continue;
-        for (int m = i + 1; m < j; ++m) {
-          const double sides = cost[i * k + m] + cost[m * k + j];
-          if (sides >= kNever) continue;
-          if (const double c2 = sides + triangleCost(i, m, j); c2 < best) best = c2, split[i * k + j] = m;
+    // The least-cost triangulation of the polygon `poly` (ring positions in order) in one sheet,
+    // appended to fresh; kNever if there is none.
+    auto triangulate = [&](int sheet) {
+      const int n = static_cast<int>(poly.size());
+      cost.assign(n * n, 0);
+      split.assign(n * n, -1);
+      for (int length = 2; length < n; ++length)
+        for (int i = 0; i + length < n; ++i) {
+          const int j = i + length;
+          double& best = cost[i * n + j];
+          best = kNever;
+          if (length < n - 1 && joined(poly[i], poly[j])) continue;
+          for (int m = i + 1; m < j; ++m) {
+            const double sides = cost[i * n + m] + cost[m * n + j];
+            if (sides >= kNever) continue;
+            if (const double c2 = sides + triangleCost(sheet, poly[i], poly[m], poly[j]); c2 < best) best = c2, split[i * n + j] = m;
+          }
         }
+      if (n < 3) return 0.0;
+      if (!(cost[n - 1] < kNever)) return kNever;
+      todo.assign(1, {0, n - 1});
+      while (!todo.empty()) {
+        const auto [i, j] = todo.back();
+        todo.pop_back();
+        if (j - i < 2) continue;
+        const int m = split[i * n + j];
+        const int r[3] = {poly[i], poly[m], poly[j]};
+        fresh.push_back({ring[r[0]], ring[r[1]], ring[r[2]]});
+        auto& at = freshAt.emplace_back();
+        for (int q = 0; q < 3; ++q) at[q] = ringAt[0][sheet][r[q]], at[3 + q] = ringAt[1][sheet][r[q]];
+        todo.push_back({i, m}), todo.push_back({m, j});
       }
-    if (!(cost[k - 1] < kNever)) return false;
-    apexes.clear(), fresh.clear();
-    todo.assign(1, {0, k - 1});
-    while (!todo.empty()) {
-      const auto [i, j] = todo.back();
-      todo.pop_back();
-      if (j - i < 2) continue;
-      const int m = split[i * k + j];
-      apexes.push_back({i, m, j});
-      fresh.push_back({ring[i], ring[m], ring[j]});
-      todo.push_back({i, m}), todo.push_back({m, j});
+      return cost[n - 1];
+    };
+    fresh.clear(), freshAt.clear();
+    if (!seamed) {
+      poly.resize(k);
+      for (int i = 0; i < k; ++i) poly[i] = i;
+      if (!(triangulate(1) < kNever)) return false;
+    } else {
+      if (joined(cut[0], cut[1])) return false;
+      poly.clear();
+      for (int i = cut[0]; i <= cut[1]; ++i) poly.push_back(i);
+      if (!(triangulate(0) < kNever)) return false;
+      poly.clear();
+      for (int i = cut[1]; i != cut[0]; i = (i + 1) % k) poly.push_back(i);
+      poly.push_back(cut[0]);
+      if (!(triangulate(1) < kNever)) return false;
     }
     Score was, is;
     star3.clear();
@@ -539,8 +611,8 @@ FoldSlideStats FoldSlider::slide(CommonMesh& mesh, const Similarity& placement, 
       }
       mesh.triangles[t] = fresh[n];
       for (int i = 0; i < 3; ++i) {
-        mesh.cornerA[3 * t + i] = ringAt[0][apexes[n][i]];
-        mesh.cornerB[3 * t + i] = ringAt[1][apexes[n][i]];
+        mesh.cornerA[3 * t + i] = freshAt[n][i];
+        mesh.cornerB[3 * t + i] = freshAt[n][3 + i];
         around[fresh[n][i]].push_back(3 * t + i);
       }
     }
@@ -582,8 +654,9 @@ FoldSlideStats FoldSlider::slide(CommonMesh& mesh, const Similarity& placement, 
       for (int k = 0; k < 3 && !dead[t] && folds(t); ++k)
         if (const auto was = mesh.triangles[t]; flip(t, k)) ++st.flips, ++changed, touch({was[0], was[1], was[2], mesh.triangles[t][1]});
       for (int k = 0; options.removals && k < 3 && !dead[t] && folds(t); ++k) {
-        if (removeVertex(mesh.triangles[t][k])) {
+        if (const int v = mesh.triangles[t][k]; removeVertex(v)) {
           ++st.removals, ++changed;
+          st.seamRemovals += seam[v] != 0;
           for (int w : ring) touch({w});  // the removed vertex's ring
         }
       }

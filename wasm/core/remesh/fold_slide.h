@@ -35,8 +35,7 @@
 //    0.138 % with the grid, against a bound of 0.15 %.
 //
 // Where neither took the triangle's fold away, each of its vertices v is tried removed: the ring
-// of v (on no seam of either side, inside one sphere's triangles, at most `removalRing` vertices)
-// is triangulated anew, the best way by the same measure (folds, then the penalty, summed over the
+// of v (inside one sphere's triangles, at most `removalRing` vertices) is triangulated anew, the best way by the same measure (folds, then the penalty, summed over the
 // new triangles: a least-cost triangulation of the ring polygon by dynamic programming, O(k³)),
 // with each new triangle allowed as a slide's is on both sides, its corners those of the ring's
 // vertices in v's triangles, no new edge an edge already, and taken if it beats v's triangles and
@@ -46,6 +45,17 @@
 // vertices whose folds some move lowered), but the ring alone may not twist. Simplified,
 // hierarchical, most inverted without → with removals: the default pair 693 → 547,
 // alpaca↔horse 28 → 19, deer↔husky 45 → 40, fox↔husky 52 → 39.
+//
+// A vertex v on a seam of a side is removed only where that seam runs straight through it, as a
+// collapse along a seam needs (common_simplify.h): the corners differ across exactly two edges
+// v–p and v–q, v is no vertex of that side's mesh and lies on the segment p–q. Then v, p and q lie
+// on one edge of that mesh, the chord p–q is a piece of it and carries the seam and its
+// attributes exactly: the chord is kept in the new triangulation (on both sides' seams, the same
+// chord), each of the two sheets it cuts the ring into is triangulated on its own, and each
+// sheet's triangles take the corners of its side of the seam. On the built-ins, whose planar UV
+// atlas puts a seam along one edge in eight, the folding triangles' corners lie mostly on seams
+// (the default pair: 400 of 758 folding triangles have no vertex off one); with these removals,
+// the default pair's most inverted goes 551 → 519.
 //
 // Invariants: the mesh stays closed, manifold and genus 0 (a flip only where the new diagonal is
 // not an edge already, a removal only where no new edge is); every vertex stays a point of both characters, at its corners'
@@ -75,6 +85,9 @@ struct FoldSlideOptions {
   /// vertices (>= 3; the search costs O(k³)).
   bool removals = true;
   int removalRing = 10;
+  /// With removals: a vertex on a seam is tried too where the seam runs straight through it on
+  /// every side it is a seam of (see above).
+  bool seamRemovals = true;
   /// Throws InputError naming the first option out of range.
   void validate() const;
 };
@@ -83,6 +96,7 @@ struct FoldSlideStats {
   int foldsBefore = 0, foldsAfter = 0;  // triangles folding somewhere in the morph
   int slides = 0, flips = 0;            // vertex moves and edge flips taken
   int removals = 0;                     // vertices removed
+  int seamRemovals = 0;                 // of them, on a seam
   /// Per vertex of the mesh as it came, its index after (−1: removed); empty if none was removed.
   std::vector<int> keptVertex;
   double seconds = 0;

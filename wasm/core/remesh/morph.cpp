@@ -73,6 +73,7 @@ nlohmann::json morphToJson(const Morph& m, const Alignment& alignment) {
                      {"folds_after", s.foldsAfter},
                      {"slide", {{"folds_before", s.slid.foldsBefore}, {"folds_after", s.slid.foldsAfter},
                                 {"slides", s.slid.slides}, {"flips", s.slid.flips}, {"removals", s.slid.removals},
+                                {"seam_removals", s.slid.seamRemovals},
                                 {"seconds", s.slid.seconds}}}};
   }
   j["major_spheres"] = alignment.pairs.size();

@@ -47,7 +47,7 @@ Morph morphCharacters(const Alignment& alignment, const Character& a, const Sphe
 /// "inverted_morphed_max", "size_shape_by_u", "inverted_by_u", "measured_triangles",
 /// "placement" {"scale", "rotation_angle", "translation"}, "simplify" (if simplified)
 /// {"triangles_before", "triangles_after", "vertices_before", "vertices_after", "seam_vertices",
-/// "folds_repaired", "seconds", "slide" {"folds_before", "folds_after", "slides", "flips", "removals", "seconds"},
+/// "folds_repaired", "seconds", "slide" {"folds_before", "folds_after", "slides", "flips", "removals", "seam_removals", "seconds"},
 /// "rounds", "round_folds", "final_collapses", "folds_after"}, and
 /// "major_spheres".
 nlohmann::json morphToJson(const Morph& morph, const Alignment& alignment);
