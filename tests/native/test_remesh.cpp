@@ -447,6 +447,23 @@ TEST(MorphMetrics, SizeShapeOfEquation73AndTheBlendedFigures) {
   ASSERT_EQ(turn.sizeShapeU05.size(), 1u);
   EXPECT_EQ(turn.sizeShapeU05[0], turn.sizeShapeMeanU05);
   EXPECT_EQ(same.invertedAtSomeU, std::vector<uint8_t>(mesh.t.size(), 0));
+  // Turned in its plane, its ends face the same way.
+  EXPECT_EQ(turn.invertedAnyU, 1);
+  EXPECT_EQ(turn.invertedAnyUOpposite, 0);
+  // Half a turn about x, and shrunk to 0.3: its ends face away from each other. M(u) = u·I +
+  // 0.3(1 − u)·diag(1, −1, −1) gives it the normal (u + 0.3(1 − u))(u − 0.3(1 − u))·z against the
+  // blend (2u − 1)·z: turned for u in (0.23, ½), at 0.3 and 0.4. The same half turn unshrunk is a
+  // rigid turn, (2u − 1)² ≥ 0: never turned.
+  const sm::Mat3 half = sm::Vec3(1, -1, -1).asDiagonal();
+  std::vector<sm::Vec3> flipped, shrunk;
+  for (const sm::Vec3& x : endA) flipped.push_back(half * x), shrunk.push_back(0.3 * (half * x));
+  const sm::MorphFigures away = sm::measureMorph(endA, shrunk, one);
+  EXPECT_EQ(away.inverted, (std::vector<int>{0, 0, 0, 1, 1, 0, 0, 0, 0, 0, 0}));
+  EXPECT_EQ(away.invertedAnyU, 1);
+  EXPECT_EQ(away.invertedAnyUOpposite, 1);
+  const sm::MorphFigures rigid = sm::measureMorph(endA, flipped, one);
+  EXPECT_EQ(rigid.invertedMorphedMax, 0);
+  EXPECT_EQ(rigid.invertedAnyU, 0);
 }
 
 // The fold test of the repair: a triangle mapped by T = diag(−k·s, −s/k) in its plane (both ends

@@ -55,6 +55,11 @@ test('morph of the default pair: contract fields, an exact closed common mesh, a
   assert.ok(j.size_shape_mean_u05 <= j.size_shape_max);
   assert.equal(j.inverted_by_u[0], 0);
   assert.equal(j.inverted_by_u[10], 0);
+  // The triangles turned at some u: at least the most at one u, the spheres' own summed, and of
+  // them those whose ends face away from each other.
+  assert.ok(j.inverted_any_u >= j.inverted_morphed_max, `${j.inverted_any_u} turned, ${j.inverted_morphed_max} at most at one u`);
+  assert.equal(j.spheres.reduce((s, x) => s + x.inverted_any_u, 0), j.inverted_any_u);
+  assert.ok(j.inverted_any_u_opposite >= 0 && j.inverted_any_u_opposite <= j.inverted_any_u);
   assert.ok(j.placement.scale > 0);
   assert.equal(j.mode, 'hierarchical');
   assert.equal(j.major_spheres, 2);

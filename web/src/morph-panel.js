@@ -11,13 +11,18 @@ export function morphStages(simplify) {
   return ['spheres of A', 'spheres of B', 'merge A', 'merge B', 'align', 'relax', 'remesh', ...(simplify ? ['simplify'] : []), 'measure', 'write', 'display'];
 }
 
+// How many triangles turn at some u, and how many of them face away from each other at the ends
+// (a part turned by more than a right angle between the two characters).
+const turned = (m) =>
+  m.inverted_any_u === undefined ? '' : ` (${m.inverted_any_u} at some u, ${m.inverted_any_u_opposite} of them facing away at the ends)`;
+
 /** The figures of a morph (the core's `morph` answer) in one line. */
 export function describeMorph(m) {
   const simplified = m.simplify ? ` (simplified from ${m.simplify.triangles_before})` : '';
   const pct = (x) => `${(100 * x).toFixed(3)} %`;
   return `${m.mode} · common mesh ${m.common_triangles} triangles${simplified} · Hausdorff A ${pct(m.hausdorff_a)}, ` +
     `B ${pct(m.hausdorff_b)} of the diagonals · Eq. 7.3 at u = ½: ${m.size_shape_mean_u05.toFixed(3)} · inverted in ` +
-    `the morph: at most ${m.inverted_morphed_max} · ${m.seconds.toFixed(1)} s`;
+    `the morph: at most ${m.inverted_morphed_max}${turned(m)} · ${m.seconds.toFixed(1)} s`;
 }
 
 export class MorphPanel {

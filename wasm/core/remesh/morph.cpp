@@ -45,6 +45,8 @@ nlohmann::json morphToJson(const Morph& m, const Alignment& alignment) {
   j["size_shape_mean_u05"] = f.sizeShapeMeanU05;
   j["size_shape_max"] = f.sizeShapeMax;
   j["inverted_morphed_max"] = f.invertedMorphedMax;
+  j["inverted_any_u"] = f.invertedAnyU;
+  j["inverted_any_u_opposite"] = f.invertedAnyUOpposite;
   j["size_shape_by_u"] = f.sizeShapeMean;
   j["inverted_by_u"] = f.inverted;
   j["measured_triangles"] = f.measuredTriangles;

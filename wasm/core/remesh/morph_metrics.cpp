@@ -53,6 +53,11 @@ MorphFigures measureMorph(std::span<const Vec3> a, std::span<const Vec3> b, std:
     if (step > 0 && step < 10) out.sizeShapeMax = std::max(out.sizeShapeMax, mean);
     out.invertedMorphedMax = std::max(out.invertedMorphedMax, inverted);
   }
+  for (std::size_t n = 0; n < kept.size(); ++n)
+    if (out.invertedAtSomeU[kept[n]]) {
+      ++out.invertedAnyU;
+      out.invertedAnyUOpposite += normalA[n].dot(normalB[n]) < 0;
+    }
   return out;
 }
 

@@ -28,6 +28,13 @@ struct MorphFigures {
   /// triangle not measured), to see where the morph folds and stretches.
   std::vector<uint8_t> invertedAtSomeU;
   std::vector<double> sizeShapeU05;
+  /// The triangles inverted at some u, and of them those whose two ends face away from each other
+  /// (n_A · n_B < 0: a part that turns by more than a right angle between the characters, such as
+  /// the horse's tail, which hangs, against the deer's, which stands up). Such a triangle's normal
+  /// passes through 0 on the way, where its areas at the ends put it, and the blend of its ends'
+  /// normals at u = ½ (unit normals): it is counted inverted between the two, whatever the
+  /// correspondence inside the part.
+  int invertedAnyU = 0, invertedAnyUOpposite = 0;
 };
 
 /// Figures of the morph between the two sides `a` and `b` (B placed) of one triangle mesh.
