@@ -7,6 +7,13 @@
 
 namespace sm {
 
+std::vector<Vec3> Similarity::apply(std::span<const Vec3> points) const {
+  std::vector<Vec3> out;
+  out.reserve(points.size());
+  for (const Vec3& p : points) out.push_back(apply(p));
+  return out;
+}
+
 Similarity fitSimilarity(std::span<const Vec3> from, std::span<const Vec3> to) {
   if (from.size() != to.size() || from.empty()) throw InputError("placement: the joint sets differ in size or are empty");
   const double n = static_cast<double>(from.size());

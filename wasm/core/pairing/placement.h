@@ -9,6 +9,7 @@
 #pragma once
 
 #include <span>
+#include <vector>
 
 #include "character/character.h"
 #include "common/math.h"
@@ -21,6 +22,8 @@ struct Similarity {
   double scale = 1;
   Vec3 translation = Vec3::Zero();
   Vec3 apply(const Vec3& p) const { return scale * (rotation * p) + translation; }
+  /// Every point placed (the morph's B side: B's positions in A's frame). Cost: O(n).
+  std::vector<Vec3> apply(std::span<const Vec3> points) const;
 };
 
 /// The similarity x ↦ s·R·x + t minimizing Σ |s·R·from_i + t − to_i|² (see above). `from` and

@@ -40,14 +40,6 @@ double squaredDistances(const Quadric& q, const Vec3& x) {
   return std::max(0.0, h.dot(q * h));
 }
 
-// The morph's B side (morph_metrics.h): B's positions placed in A's frame.
-std::vector<Vec3> placed(const std::vector<Vec3>& b, const Similarity& placement) {
-  std::vector<Vec3> out;
-  out.reserve(b.size());
-  for (const Vec3& p : b) out.push_back(placement.apply(p));
-  return out;
-}
-
 // Each side's quadrics to the vertices of a compacted mesh (`index`: compactCommonMesh's, onto V).
 void carryQuadrics(std::vector<Quadric> (&q)[2], const std::vector<int>& index, int V) {
   for (int s = 0; s < 2; ++s) {
@@ -81,7 +73,7 @@ void collapsePass(CommonMesh& mesh, const SphereParameterization& pa, const Sphe
   const double tiny[2] = {1e-14 * diag[0] * diag[0], 1e-14 * diag[1] * diag[1]};
   const double cosTurn = std::cos(options.maxNormalTurn);
   // The morph's B side, for the folds (morph_metrics.h).
-  const std::vector<Vec3> placedB = placed(mesh.positionB, placement);
+  const std::vector<Vec3> placedB = placement.apply(mesh.positionB);
   auto folds = [&](const std::array<int, 3>& t) {
     const auto& a = mesh.positionA;
     return options.keepMorphUnfolded &&
@@ -361,7 +353,7 @@ SimplifyStats simplifyCommonMesh(CommonMesh& mesh, const SphereParameterization&
     st.finalCollapses = was - static_cast<int>(mesh.triangles.size());
   }
   if (options.keepMorphUnfolded) {
-    const std::vector<Vec3> placedB = placed(mesh.positionB, placement);
+    const std::vector<Vec3> placedB = placement.apply(mesh.positionB);
     const auto& a = mesh.positionA;
     for (const auto& [i, j, k] : mesh.triangles) st.foldsAfter += foldsInMorph(a[i], a[j], a[k], placedB[i], placedB[j], placedB[k]);
   }

@@ -208,9 +208,7 @@ FoldSlideStats FoldSlider::slide(CommonMesh& mesh, const Similarity& placement, 
   const double tiny[2] = {1e-14 * diag[0] * diag[0], 1e-14 * diag[1] * diag[1]};
   const double cosTurn = std::cos(options.maxNormalTurn), tau = options.margin;
   const std::vector<uint8_t> seam = commonSeamVertices(mesh, pa_.mesh, pb_.mesh);
-  std::vector<Vec3> placedB;
-  placedB.reserve(V);
-  for (const Vec3& p : mesh.positionB) placedB.push_back(placement.apply(p));
+  std::vector<Vec3> placedB = placement.apply(mesh.positionB);
   std::vector<std::vector<int>> around(V);  // a vertex's corners 3t + k
   for (int c = 0; c < 3 * T; ++c) around[mesh.triangles[c / 3][c % 3]].push_back(c);
 

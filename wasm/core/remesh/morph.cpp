@@ -31,10 +31,7 @@ Morph morphCharacters(const Alignment& alignment, const Character& a, const Sphe
   report(progress, "measure", 0);
   m.exactness = measureExactness(m.common, a, b);
   report(progress, "measure", 0.5);
-  std::vector<Vec3> placedB;
-  placedB.reserve(m.common.positionB.size());
-  for (const Vec3& p : m.common.positionB) placedB.push_back(alignment.placement.apply(p));
-  m.figures = measureMorph(m.common.positionA, placedB, m.common.triangles);
+  m.figures = measureMorph(m.common.positionA, alignment.placement.apply(m.common.positionB), m.common.triangles);
   report(progress, "measure", 1);
   return m;
 }
