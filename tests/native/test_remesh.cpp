@@ -464,6 +464,25 @@ TEST(MorphMetrics, SizeShapeOfEquation73AndTheBlendedFigures) {
   const sm::MorphFigures rigid = sm::measureMorph(endA, flipped, one);
   EXPECT_EQ(rigid.invertedMorphedMax, 0);
   EXPECT_EQ(rigid.invertedAnyU, 0);
+  // A whole closed surface half-turned and shrunk so: its triangles facing sideways are counted
+  // turned against the blend of their ends, but at every measured u the surface is the sphere's
+  // image by u·I + 0.3(1 − u)·diag(1, −1, −1), whose determinant is ≥ 0: nothing is turned
+  // against the surface about it. With one vertex pushed through the middle on B's side, its
+  // triangles face inwards there: turned against the surface about them at u = 0, not at u = 1.
+  std::vector<sm::Vec3> small;
+  for (const sm::Vec3& x : mesh.x) small.push_back(0.3 * (half * x));
+  const sm::MorphFigures whole = sm::measureMorph(mesh.x, small, mesh.t);
+  EXPECT_GT(whole.invertedAnyU, 0);
+  EXPECT_EQ(whole.invertedAnyUOpposite, whole.invertedAnyU);
+  EXPECT_EQ(whole.folded, std::vector<int>(11, 0));
+  EXPECT_EQ(whole.foldedMorphedMax, 0);
+  EXPECT_EQ(same.foldedMorphedMax, 0);
+  std::vector<sm::Vec3> dented = mesh.x;
+  dented[4] = sm::Vec3(0, 0, -0.5);
+  const sm::MorphFigures dent = sm::measureMorph(mesh.x, dented, mesh.t);
+  EXPECT_GT(dent.folded.front(), 0);
+  EXPECT_EQ(dent.folded.back(), 0);
+  EXPECT_EQ(dent.foldedMorphedMax, *std::max_element(dent.folded.begin(), dent.folded.end()));
 }
 
 // The fold test of the repair: a triangle mapped by T = diag(−k·s, −s/k) in its plane (both ends

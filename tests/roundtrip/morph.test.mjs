@@ -60,6 +60,9 @@ test('morph of the default pair: contract fields, an exact closed common mesh, a
   assert.ok(j.inverted_any_u >= j.inverted_morphed_max, `${j.inverted_any_u} turned, ${j.inverted_morphed_max} at most at one u`);
   assert.equal(j.spheres.reduce((s, x) => s + x.inverted_any_u, 0), j.inverted_any_u);
   assert.ok(j.inverted_any_u_opposite >= 0 && j.inverted_any_u_opposite <= j.inverted_any_u);
+  // Creased back against the surface about them: per u, and the most over u.
+  assert.equal(j.folded_by_u.length, 11);
+  assert.equal(j.folded_morphed_max, Math.max(...j.folded_by_u));
   assert.ok(j.placement.scale > 0);
   assert.equal(j.mode, 'hierarchical');
   assert.equal(j.major_spheres, 2);

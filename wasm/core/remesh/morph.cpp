@@ -44,6 +44,8 @@ nlohmann::json morphToJson(const Morph& m, const Alignment& alignment) {
   j["inverted_morphed_max"] = f.invertedMorphedMax;
   j["inverted_any_u"] = f.invertedAnyU;
   j["inverted_any_u_opposite"] = f.invertedAnyUOpposite;
+  j["folded_morphed_max"] = f.foldedMorphedMax;
+  j["folded_by_u"] = f.folded;
   j["size_shape_by_u"] = f.sizeShapeMean;
   j["inverted_by_u"] = f.inverted;
   j["measured_triangles"] = f.measuredTriangles;

@@ -44,7 +44,7 @@ Morph morphCharacters(const Alignment& alignment, const Character& a, const Sphe
 
 /// `spheremorph morph --json` without "mode", "align_seconds" and "seconds" (the caller's): the
 /// common mesh's figures (commonMeshToJson), "size_shape_mean_u05", "size_shape_max",
-/// "inverted_morphed_max", "inverted_any_u", "inverted_any_u_opposite", "size_shape_by_u", "inverted_by_u", "measured_triangles",
+/// "inverted_morphed_max", "inverted_any_u", "inverted_any_u_opposite", "folded_morphed_max", "folded_by_u", "size_shape_by_u", "inverted_by_u", "measured_triangles",
 /// "placement" {"scale", "rotation_angle", "translation"}, "simplify" (if simplified)
 /// {"triangles_before", "triangles_after", "vertices_before", "vertices_after", "seam_vertices",
 /// "folds_repaired", "seconds", "slide" {"folds_before", "folds_after", "slides", "flips", "removals", "seam_removals", "seconds"},

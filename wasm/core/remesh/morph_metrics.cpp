@@ -27,15 +27,23 @@ MorphFigures measureMorph(std::span<const Vec3> a, std::span<const Vec3> b, std:
   out.measuredTriangles = static_cast<int>(kept.size());
   out.invertedAtSomeU.assign(triangles.size(), 0);
   out.sizeShapeU05.assign(triangles.size(), 0);
-  std::vector<Vec3> x(a.size());
+  std::vector<Vec3> x(a.size()), normalX(kept.size()), aboutVertex(a.size());
   for (int step = 0; step <= 10; ++step) {
     const double u = step / 10.0;
     for (std::size_t v = 0; v < a.size(); ++v) x[v] = u * a[v] + (1 - u) * b[v];
-    double sum = 0;
-    int inverted = 0;
+    // The surface about each triangle at u: its corners' area-weighted normals, its own left out.
+    std::fill(aboutVertex.begin(), aboutVertex.end(), Vec3::Zero());
     for (std::size_t n = 0; n < kept.size(); ++n) {
       const auto& [i, j, k] = triangles[kept[n]];
-      const Vec3 nx = (x[j] - x[i]).cross(x[k] - x[i]);
+      normalX[n] = (x[j] - x[i]).cross(x[k] - x[i]);
+      for (int v : {i, j, k}) aboutVertex[v] += normalX[n];
+    }
+    double sum = 0;
+    int inverted = 0, folded = 0;
+    for (std::size_t n = 0; n < kept.size(); ++n) {
+      const auto& [i, j, k] = triangles[kept[n]];
+      const Vec3& nx = normalX[n];
+      folded += nx.dot(aboutVertex[i] + aboutVertex[j] + aboutVertex[k] - 3 * nx) < 0;
       const bool turned = nx.dot(u * normalA[n] + (1 - u) * normalB[n]) < 0;
       inverted += turned;
       out.invertedAtSomeU[kept[n]] |= turned;
@@ -49,6 +57,8 @@ MorphFigures measureMorph(std::span<const Vec3> a, std::span<const Vec3> b, std:
     out.u.push_back(u);
     out.sizeShapeMean.push_back(mean);
     out.inverted.push_back(inverted);
+    out.folded.push_back(folded);
+    out.foldedMorphedMax = std::max(out.foldedMorphedMax, folded);
     if (step == 5) out.sizeShapeMeanU05 = mean;
     if (step > 0 && step < 10) out.sizeShapeMax = std::max(out.sizeShapeMax, mean);
     out.invertedMorphedMax = std::max(out.invertedMorphedMax, inverted);

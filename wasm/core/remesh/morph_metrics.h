@@ -35,6 +35,13 @@ struct MorphFigures {
   /// normals at u = ½ (unit normals): it is counted inverted between the two, whatever the
   /// correspondence inside the part.
   int invertedAnyU = 0, invertedAnyUOpposite = 0;
+  /// Per u, the triangles turned against the surface about them at that u (the area-weighted
+  /// normals of the triangles at their corners, their own left out): where the morph visibly
+  /// creases back on itself, whatever its ends; the largest over u. A part that turns as a whole
+  /// keeps its triangles with the surface about them. At u = 0 and 1 these are the characters'
+  /// own creases sharper than a right angle.
+  std::vector<int> folded;
+  int foldedMorphedMax = 0;
 };
 
 /// Figures of the morph between the two sides `a` and `b` (B placed) of one triangle mesh.
