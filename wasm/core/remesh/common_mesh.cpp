@@ -270,6 +270,17 @@ bool sameCornerAttributes(const Mesh& m, const SurfacePoint& x, const SurfacePoi
   return true;
 }
 
+Across cornersAcross(const Mesh& m, const SurfacePoint& atU, const SurfacePoint& acrossU, const SurfacePoint& atW,
+                     const SurfacePoint& acrossW) {
+  const bool sameAtU = sameCornerAttributes(m, atU, acrossU), sameAtW = sameCornerAttributes(m, atW, acrossW);
+  return sameAtU && sameAtW ? Across::Alike : !sameAtU && !sameAtW ? Across::Seam : Across::Crossed;
+}
+
+bool insideSegment(const Vec3& x, const Vec3& p, const Vec3& q) {
+  const Vec3 d = q - p, e = x - p;
+  return e.cross(d).norm() <= 1e-9 * d.squaredNorm() && e.dot(d) > 0 && e.dot(d) < d.squaredNorm();
+}
+
 std::vector<uint8_t> commonSeamVertices(const CommonMesh& mesh, const Mesh& a, const Mesh& b) {
   const std::size_t V = mesh.positionA.size();
   std::vector<uint8_t> seam(V, 0);

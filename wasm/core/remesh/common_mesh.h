@@ -103,6 +103,18 @@ bool sameCornerNormal(const Mesh& m, const SurfacePoint& x, const SurfacePoint& 
 /// 3 912 without the creases). Cost: O(1).
 bool sameCornerAttributes(const Mesh& m, const SurfacePoint& x, const SurfacePoint& y);
 
+/// How the corners of `m` differ across an edge u–w of a common mesh: `atU`, `atW` are a
+/// triangle's corners at its ends, `acrossU`, `acrossW` those of the triangle across. Alike at both
+/// ends (no seam), differing at both (the edge runs along a seam), or at one only (the seam crosses
+/// it at that end). Cost: O(1).
+enum class Across { Alike, Seam, Crossed };
+Across cornersAcross(const Mesh& m, const SurfacePoint& atU, const SurfacePoint& acrossU, const SurfacePoint& atW,
+                     const SurfacePoint& acrossW);
+
+/// Whether x lies inside the straight segment p–q, off its line by at most 1e-9 of its squared
+/// length: where a seam runs straight through x between p and q. Cost: O(1).
+bool insideSegment(const Vec3& x, const Vec3& p, const Vec3& q);
+
 /// Per vertex of `mesh`: where its corners differ in attributes on a side, that side's bit — a seam
 /// of A (whose parameterization mesh is `a`): kSeamOfA; of B (`b`): kSeamOfB; 0 on neither.
 /// Cost: O(F).

@@ -127,17 +127,15 @@ void collapsePass(CommonMesh& mesh, const SphereParameterization& pa, const Sphe
         for (int t2 : around[u])
           if (t2 != t && !removed[t2] && has(t2, w)) o = t2;
         if (o < 0) return false;
-        const bool sameAtU = sameCornerAttributes(m, C[cu], C[cornerOf(o, u)]);
-        const bool sameAtW = sameCornerAttributes(m, C[cornerOf(t, w)], C[cornerOf(o, w)]);
-        if (sameAtU && sameAtW) continue;
-        if (sameAtU || sameAtW || ++found > 2) return false;
+        const Across across = cornersAcross(m, C[cu], C[cornerOf(o, u)], C[cornerOf(t, w)], C[cornerOf(o, w)]);
+        if (across == Across::Alike) continue;
+        if (across == Across::Crossed || ++found > 2) return false;
         if (w == v) fromV = true;
         else other = w;
       }
       if (found != 2 || !fromV) return false;
       const auto& X = *x[s];
-      const Vec3 d = X[other] - X[v], e = X[u] - X[v];
-      if (!(e.cross(d).norm() <= 1e-9 * d.squaredNorm() && e.dot(d) > 0 && e.dot(d) < d.squaredNorm())) return false;
+      if (!insideSegment(X[u], X[v], X[other])) return false;
     }
     return true;
   };

@@ -456,17 +456,15 @@ FoldSlideStats FoldSlider::slide(CommonMesh& mesh, const Similarity& placement, 
     for (int i = 0; i < k; ++i) {
       const int here = star[i], before = star[(i + k - 1) % k];  // the triangles on edge v–ring[i]
       if (!(C[here].weights.maxCoeff() < 1 - 1e-9)) return false;
-      const bool sameAtV = sameCornerAttributes(m, C[here], C[before]);
-      const bool sameAtW = sameCornerAttributes(m, C[nextCorner(here, 1)], C[nextCorner(before, 2)]);
-      if (sameAtV && sameAtW) continue;
-      if (sameAtV || sameAtW || found == 2) return false;
+      const Across across = cornersAcross(m, C[here], C[before], C[nextCorner(here, 1)], C[nextCorner(before, 2)]);
+      if (across == Across::Alike) continue;
+      if (across == Across::Crossed || found == 2) return false;
       at[found++] = i;
     }
     if (found != 2) return false;
     a = at[0], b = at[1];
     const auto& X = *x[s];
-    const Vec3 d = X[ring[b]] - X[ring[a]], e = X[v] - X[ring[a]];
-    return e.cross(d).norm() <= 1e-9 * d.squaredNorm() && e.dot(d) > 0 && e.dot(d) < d.squaredNorm();
+    return insideSegment(X[v], X[ring[a]], X[ring[b]]);
   };
   auto removeVertex = [&](int v) {
     const int k = static_cast<int>(around[v].size());
